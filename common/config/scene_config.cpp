@@ -1,0 +1,224 @@
+#include "config/scene_config.hpp"
+
+#include "config/table_reader.hpp"
+#include "core/errors.hpp"
+#include "core/sha256.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace gouge {
+
+namespace {
+
+const toml::table* section(const toml::table& root, const std::string& name) {
+  return root.get_as<toml::table>(name);
+}
+
+void read_sample(TableReader r, SampleParams& p) {
+  p.count = r.integer("count", p.count, 2, 10'000'000);
+  p.diameter_min = r.number("diameter_min", p.diameter_min, Range::positive());
+  p.diameter_max = r.number("diameter_max", p.diameter_max, Range::positive());
+  if (p.diameter_max < p.diameter_min) r.fail("diameter_max", "must be >= diameter_min");
+  p.density = r.number("density", p.density, Range::positive());
+  p.cell_x = r.number("cell_x", p.cell_x, Range::positive());
+  p.cell_z = r.number("cell_z", p.cell_z, Range::positive());
+  if (p.cell_x < 4 * p.diameter_max) r.fail("cell_x", "must be at least 4 diameter_max");
+  if (p.cell_z < 4 * p.diameter_max) r.fail("cell_z", "must be at least 4 diameter_max");
+  p.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<std::int64_t>(p.seed), 0));
+  p.initial_solid_fraction =
+      r.number("initial_solid_fraction", p.initial_solid_fraction, {0.01, 0.35, false, false});
+  r.finish();
+}
+
+void read_material(TableReader r, MaterialParams& p) {
+  p.contact_modulus = r.number("contact_modulus", p.contact_modulus, Range::positive());
+  p.stiffness_ratio = r.number("stiffness_ratio", p.stiffness_ratio, Range::non_negative());
+  p.friction_angle_rad =
+      r.number("friction_angle_rad", p.friction_angle_rad, {0, M_PI / 2, false, true});
+  r.finish();
+}
+
+void read_time(TableReader r, TimeParams& p) {
+  p.step_factor = r.number("step_factor", p.step_factor, Range::positive());
+  p.allow_unstable_step = r.boolean("allow_unstable_step", p.allow_unstable_step);
+  if (p.step_factor > 1.0 && !p.allow_unstable_step)
+    r.fail("step_factor", "is above the critical estimate (1.0); set [time] "
+                          "allow_unstable_step = true to force it");
+  r.finish();
+}
+
+void read_plate_servo(TableReader r, PlateServoParams& p) {
+  p.gain = r.number("gain", p.gain, Range::positive());
+  p.max_velocity = r.number("max_velocity", p.max_velocity, Range::positive());
+  r.finish();
+}
+
+void read_output(TableReader r, OutputParams& p) {
+  p.csv_interval = r.integer("csv_interval", p.csv_interval, 1);
+  p.progress_interval = r.number("progress_interval", p.progress_interval, Range::positive());
+  r.finish();
+}
+
+void read_compact(TableReader r, CompactParams& p) {
+  p.effects = r.strings("effects", p.effects);
+  p.normal_stress = r.number("normal_stress", p.normal_stress, Range::positive());
+  p.friction_angle_rad =
+      r.number("friction_angle_rad", p.friction_angle_rad, {0, M_PI / 2, false, true});
+  p.damping = r.number("damping", p.damping, {0, 1, false, true});
+  p.stress_tolerance = r.number("stress_tolerance", p.stress_tolerance, {0, 1, true, true});
+  p.unbalanced_force_tolerance =
+      r.number("unbalanced_force_tolerance", p.unbalanced_force_tolerance, {0, 1, true, false});
+  p.check_interval = r.integer("check_interval", p.check_interval, 1);
+  p.max_steps = r.integer("max_steps", p.max_steps, 0);
+  r.finish();
+}
+
+void read_shear(TableReader r, ShearParams& p) {
+  p.effects = r.strings("effects", p.effects);
+  p.velocity = r.number("velocity", p.velocity);
+  p.damping = r.number("damping", p.damping, {0, 1, false, true});
+  p.glue_distance = r.number("glue_distance", p.glue_distance, Range::non_negative());
+  p.max_strain = r.number("max_strain", p.max_strain, Range::positive());
+  p.min_strain = r.number("min_strain", p.min_strain, Range::non_negative());
+  p.steady_window = r.number("steady_window", p.steady_window, Range::positive());
+  p.steady_trend_tolerance =
+      r.number("steady_trend_tolerance", p.steady_trend_tolerance, Range::positive());
+  p.steady_porosity_trend_tolerance = r.number(
+      "steady_porosity_trend_tolerance", p.steady_porosity_trend_tolerance, Range::positive());
+  p.steady_band = r.number("steady_band", p.steady_band, Range::positive());
+  p.checkpoint_every = r.integer("checkpoint_every", p.checkpoint_every, 0);
+  p.max_steps = r.integer("max_steps", p.max_steps, 0);
+  r.finish();
+}
+
+void read_fluid(TableReader r, FluidParams& p) {
+  p.viscosity = r.number("viscosity", p.viscosity, Range::positive());
+  p.bulk_modulus = r.number("bulk_modulus", p.bulk_modulus, Range::positive());
+  p.saturation = r.number("saturation", p.saturation, {0, 1, true, false});
+  p.air_bulk_modulus = r.number("air_bulk_modulus", p.air_bulk_modulus, Range::positive());
+  p.remesh_interval = r.integer("remesh_interval", p.remesh_interval, 1);
+  p.remesh_strain_tolerance =
+      r.number("remesh_strain_tolerance", p.remesh_strain_tolerance, Range::positive());
+  p.solve_interval = r.integer("solve_interval", p.solve_interval, 1);
+  p.min_fluid_fraction = r.number("min_fluid_fraction", p.min_fluid_fraction, {0, 1, true, true});
+  p.viscous_shear = r.boolean("viscous_shear", p.viscous_shear);
+  r.finish();
+}
+
+void read_shear_stress_servo(TableReader r, ShearStressServoParams& p) {
+  p.plate_mass = r.number("plate_mass", p.plate_mass, Range::non_negative());
+  p.max_velocity = r.number("max_velocity", p.max_velocity, Range::positive());
+  r.finish();
+}
+
+void read_inject(TableReader r, InjectParams& p) {
+  p.effects = r.strings("effects", p.effects);
+  p.shear_stress_ratio = r.number("shear_stress_ratio", p.shear_stress_ratio, {0, 10});
+  p.pressure_step = r.number("pressure_step", p.pressure_step, Range::positive());
+  p.steps_per_pressure_step = r.integer("steps_per_pressure_step", p.steps_per_pressure_step, 1);
+  p.max_pressure = r.number("max_pressure", p.max_pressure, Range::positive());
+  p.damping = r.number("damping", p.damping, {0, 1, false, true});
+  p.rupture_slip_velocity =
+      r.number("rupture_slip_velocity", p.rupture_slip_velocity, Range::positive());
+  p.slip_after_rupture =
+      r.number("slip_after_rupture", p.slip_after_rupture, Range::non_negative());
+  p.snapshot_pressures =
+      r.numbers("snapshot_pressures", p.snapshot_pressures, Range::non_negative());
+  p.checkpoint_every = r.integer("checkpoint_every", p.checkpoint_every, 0);
+  p.max_steps = r.integer("max_steps", p.max_steps, 0);
+  r.finish();
+}
+
+void read_post(TableReader r, PostParams& p) {
+  p.slice_thickness_diameters =
+      r.number("slice_thickness_diameters", p.slice_thickness_diameters, Range::positive());
+  p.slice_center_z = r.number("slice_center_z", p.slice_center_z);
+  p.plate_exclusion = r.number("plate_exclusion", p.plate_exclusion);
+  p.porosity_band_exclusion = r.number("porosity_band_exclusion", p.porosity_band_exclusion);
+  r.finish();
+}
+
+/// "section.key=value": the value is read as a TOML value; a bare word is a string.
+void apply_override(toml::table& root, const std::string& file, const std::string& text) {
+  const auto eq = text.find('=');
+  const auto dot = text.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq || dot == 0 || dot + 1 == eq)
+    throw UserError("--set " + text + ": expected section.key=value");
+  const std::string sec = text.substr(0, dot);
+  const std::string key = text.substr(dot + 1, eq - dot - 1);
+  const std::string value = text.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};
+  }
+  if (!root.contains(sec)) root.insert(sec, toml::table{});
+  auto* t = root.get_as<toml::table>(sec);
+  if (!t) throw UserError(file + ": --set " + text + ": '" + sec + "' is not a table");
+  t->insert_or_assign(key, *parsed.get("v"));
+}
+
+} // namespace
+
+SceneConfig parse_scene_config(const std::string& text, const std::string& file,
+                               const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw UserError(file + ":" + std::to_string(src.begin.line) + ": " +
+                    std::string(e.description()));
+  }
+  for (const auto& o : overrides)
+    apply_override(root, file, o);
+
+  SceneConfig c;
+  c.file = file;
+  c.text = text;
+  c.overrides = overrides;
+  std::string all = text;
+  for (const auto& o : overrides)
+    all += "\n# --set " + o;
+  c.sha256 = sha256_hex(all);
+
+  static const char* known[] = {"sample",  "material", "time",  "plate_servo",        "output",
+                                "compact", "shear",    "fluid", "shear_stress_servo", "inject",
+                                "post"};
+  for (const auto& [k, v] : root) {
+    bool ok = false;
+    for (const char* n : known)
+      ok = ok || k.str() == n;
+    if (!ok) throw UserError(file + ": [" + std::string(k.str()) + "]: unknown section");
+    if (!v.is_table())
+      throw UserError(file + ": " + std::string(k.str()) + ": must be a table ([" +
+                      std::string(k.str()) + "])");
+  }
+  auto reader = [&](const char* name) { return TableReader(section(root, name), file, name); };
+  read_sample(reader("sample"), c.sample);
+  read_material(reader("material"), c.material);
+  read_time(reader("time"), c.time);
+  read_plate_servo(reader("plate_servo"), c.plate_servo);
+  read_output(reader("output"), c.output);
+  read_compact(reader("compact"), c.compact);
+  read_shear(reader("shear"), c.shear);
+  read_fluid(reader("fluid"), c.fluid);
+  read_shear_stress_servo(reader("shear_stress_servo"), c.shear_stress_servo);
+  read_inject(reader("inject"), c.inject);
+  read_post(reader("post"), c.post);
+  return c;
+}
+
+SceneConfig load_scene_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UserError(path + ": cannot open config file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_scene_config(s.str(), path, overrides);
+}
+
+} // namespace gouge

@@ -1,0 +1,157 @@
+#include "dem/contact_effect.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace gouge {
+
+namespace {
+double smallest_radius(const Particles& p) {
+  double r = std::numeric_limits<double>::infinity();
+  for (double x : p.radius)
+    r = std::min(r, x);
+  return std::isfinite(r) ? r : 0;
+}
+} // namespace
+
+ContactEffect::ContactEffect(const ContactEffectParams& params, const Scene& scene)
+    : params_(params), tan_phi_(params.law.tan_friction()),
+      search_({params.skin_factor * smallest_radius(scene.particles)}) {}
+
+void ContactEffect::set_friction_angle(double rad) {
+  params_.law.friction_angle_rad = rad;
+  tan_phi_ = params_.law.tan_friction();
+}
+
+void ContactEffect::before_forces(Scene& scene) {
+  if (search_.needs_rebuild(scene) || scene.contacts.size() != pairs_.size()) rebuild(scene);
+}
+
+void ContactEffect::rebuild(Scene& scene) {
+  search_.build(scene, pairs_);
+  // Carry the history of every pair that was already in the list (both lists sorted).
+  std::vector<Contact> next(pairs_.size());
+  std::size_t old = 0;
+  const auto& prev = scene.contacts;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto key = pairs_[k];
+    while (old < prev.size() && std::make_pair(prev[old].i, prev[old].j) < key)
+      ++old;
+    if (old < prev.size() && prev[old].i == key.first && prev[old].j == key.second)
+      next[k] = prev[old];
+    else {
+      next[k].i = key.first;
+      next[k].j = key.second;
+    }
+  }
+  scene.contacts.swap(next);
+  results_.assign(pairs_.size(), ContactResult{});
+
+  const std::size_t n = scene.particles.size();
+  gather_offsets_.assign(n + 1, 0);
+  plate_contacts_.clear();
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    ++gather_offsets_[pairs_[k].first + 1];
+    if (pairs_[k].second >= 0)
+      ++gather_offsets_[pairs_[k].second + 1];
+    else
+      plate_contacts_.push_back(static_cast<std::int32_t>(k));
+  }
+  for (std::size_t p = 0; p < n; ++p)
+    gather_offsets_[p + 1] += gather_offsets_[p];
+  gather_entries_.resize(gather_offsets_[n]);
+  std::vector<std::int32_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto c = static_cast<std::int32_t>(k);
+    gather_entries_[fill[pairs_[k].first]++] = c << 1;
+    if (pairs_[k].second >= 0) gather_entries_[fill[pairs_[k].second]++] = (c << 1) | 1;
+  }
+}
+
+void ContactEffect::add_forces(Scene& scene) {
+  auto& P = scene.particles;
+  auto& contacts = scene.contacts;
+  const double E = params_.law.contact_modulus;
+  const double ratio = params_.law.stiffness_ratio;
+  const double dt = scene.clock.dt;
+  const double tan_phi = tan_phi_;
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(contacts.size());
+
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t k = 0; k < m; ++k) {
+    Contact& c = contacts[k];
+    ContactResult& r = results_[k];
+    const int i = c.i;
+    const double ri = P.radius[i];
+    ContactKinematics kin;
+    double kn;
+    if (c.j >= 0) {
+      const int j = c.j;
+      const double rj = P.radius[j];
+      const Vec3 d = scene.cell.shortest(P.position[j] - P.position[i]);
+      const double dist2 = d.squaredNorm();
+      const double reach = ri + rj;
+      if (dist2 >= reach * reach) {
+        c = Contact{c.i, c.j};
+        r = ContactResult{};
+        continue;
+      }
+      const double dist = std::sqrt(dist2);
+      kin.overlap = reach - dist;
+      kin.normal = d / dist;
+      r.arm_i = ri - 0.5 * kin.overlap;
+      r.arm_j = rj - 0.5 * kin.overlap;
+      kin.relative_velocity = (P.velocity[j] - r.arm_j * P.angular_velocity[j].cross(kin.normal)) -
+                              (P.velocity[i] + r.arm_i * P.angular_velocity[i].cross(kin.normal));
+      kin.spin_sum = P.angular_velocity[i] + P.angular_velocity[j];
+      kn = normal_stiffness(E, ri, rj);
+    } else {
+      const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
+      const double face = scene.plates[plate].position.y();
+      const double gap = plate == kBottom ? P.position[i].y() - face : face - P.position[i].y();
+      if (gap >= ri) {
+        c = Contact{c.i, c.j};
+        r = ContactResult{};
+        continue;
+      }
+      kin.overlap = ri - gap;
+      kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
+      r.arm_i = ri - 0.5 * kin.overlap;
+      r.arm_j = 0;
+      kin.relative_velocity = scene.plates[plate].velocity -
+                              (P.velocity[i] + r.arm_i * P.angular_velocity[i].cross(kin.normal));
+      kin.spin_sum = P.angular_velocity[i];
+      kn = normal_stiffness(E, ri, ri);
+    }
+    const double ai = r.arm_i, aj = r.arm_j;
+    r = update_contact(c, kin, kn, ratio, tan_phi, dt);
+    r.arm_i = ai;
+    r.arm_j = aj;
+  }
+
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t p = 0; p < n; ++p) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::int32_t e = gather_offsets_[p]; e < gather_offsets_[p + 1]; ++e) {
+      const std::int32_t k = gather_entries_[e] >> 1;
+      if (!contacts[k].touching) continue;
+      const ContactResult& r = results_[k];
+      if (gather_entries_[e] & 1) {
+        f += r.force;
+        t -= r.arm_j * r.moment_dir;
+      } else {
+        f -= r.force;
+        t -= r.arm_i * r.moment_dir;
+      }
+    }
+    P.force[p] += f;
+    P.torque[p] += t;
+  }
+  for (std::int32_t k : plate_contacts_) {
+    if (!contacts[k].touching) continue;
+    scene.plates[contacts[k].j == kBottomPlateIndex ? kBottom : kTop].force += results_[k].force;
+  }
+}
+
+} // namespace gouge

@@ -1,0 +1,45 @@
+// The "contacts" effect: neighbour list upkeep, the linear Coulomb law on every
+// candidate pair (particle-particle and particle-plate), and a deterministic
+// gather of the contact forces per particle and per plate.
+#pragma once
+
+#include "dem/linear_coulomb_contact.hpp"
+#include "dem/neighbour_search.hpp"
+#include "effects/effect.hpp"
+
+#include <vector>
+
+namespace gouge {
+
+struct ContactEffectParams {
+  ContactLawParams law;
+  double skin_factor = 0.3; ///< Verlet skin as a fraction of the smallest radius
+};
+
+class ContactEffect final : public Effect {
+public:
+  ContactEffect(const ContactEffectParams& params, const Scene& scene);
+  std::string_view name() const override { return "contacts"; }
+  unsigned hooks() const override { return kBeforeForces | kForces; }
+  void before_forces(Scene& scene) override;
+  void add_forces(Scene& scene) override;
+
+  const ContactLawParams& law() const { return params_.law; }
+  double tan_friction() const { return tan_phi_; }
+  void set_friction_angle(double rad);
+  std::int64_t neighbour_builds() const { return search_.builds(); }
+
+private:
+  void rebuild(Scene& scene);
+
+  ContactEffectParams params_;
+  double tan_phi_;
+  NeighbourSearch search_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;
+  std::vector<ContactResult> results_;
+  /// Per particle, the contacts it takes part in, in contact order: (index << 1) | (is j).
+  std::vector<std::int32_t> gather_offsets_, gather_entries_;
+  std::vector<std::int32_t> plate_contacts_;
+};
+
+} // namespace gouge

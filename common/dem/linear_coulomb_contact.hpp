@@ -1,0 +1,88 @@
+// Linear elastic contact with a Coulomb slider (Cundall & Strack 1979), in
+// YADE's conventions (DESIGN.md §2): F_n = k_n δ, k_n = 2 E r1 r2 / (r1 + r2),
+// k_s = ratio · k_n, incremental shear force rotated with the contact frame,
+// |F_t| <= F_n tan φ. Pure functions of one contact; no loops, no I/O.
+#pragma once
+
+#include "core/scene.hpp"
+#include "core/vec.hpp"
+
+#include <cmath>
+
+namespace gouge {
+
+struct ContactLawParams {
+  double contact_modulus = 1e9;       ///< Pa, E
+  double stiffness_ratio = 0.25;      ///< k_s / k_n
+  double friction_angle_rad = 0.5236; ///< rad, φ
+  double tan_friction() const { return std::tan(friction_angle_rad); }
+};
+
+/// Normal stiffness of two spheres (N/m). A plate acts as a sphere of the same radius
+/// (YADE's Ip2_FrictMat_FrictMat_FrictPhys for walls), so k_n = E r.
+inline double normal_stiffness(double E, double r1, double r2) {
+  return 2 * E * r1 * r2 / (r1 + r2);
+}
+
+/// Kinematics of one contact at this step, relative to side i.
+struct ContactKinematics {
+  Vec3 normal;            ///< unit, i → j
+  double overlap;         ///< m, δ > 0
+  Vec3 relative_velocity; ///< m/s, velocity of j's contact point minus i's
+  Vec3 spin_sum;          ///< rad/s, ω_i + ω_j (for the twist of the frame)
+};
+
+/// Forces of one contact on j (a plate for plate contacts) and the lever arms.
+struct ContactResult {
+  Vec3 force = Vec3::Zero();      ///< N, total force on j; i receives −force
+  Vec3 moment_dir = Vec3::Zero(); ///< n × F_t; torque on i is −arm_i · this, on j −arm_j · this
+  double arm_i = 0, arm_j = 0;    ///< m, distance from each centre to the contact point
+  bool sliding = false;
+};
+
+/// Rotates the stored shear force with the contact frame (normal change, then the mean
+/// spin about the normal), keeping its magnitude: a rigid rotation of the pair leaves |F_t|
+/// unchanged (objectivity). First-order rotation as in YADE's ScGeom::rotate, then
+/// projection onto the new tangent plane and restoration of the norm.
+inline Vec3 rotate_shear_force(const Vec3& shear, const Vec3& old_normal, const Vec3& normal,
+                               const Vec3& spin_sum, double dt) {
+  const double magnitude = shear.norm();
+  if (magnitude == 0) return Vec3::Zero();
+  Vec3 s = shear - shear.cross(old_normal.cross(normal));
+  s -= s.cross((0.5 * dt * normal.dot(spin_sum)) * normal);
+  s -= s.dot(normal) * normal;
+  const double n = s.norm();
+  return n > 0 ? Vec3(s * (magnitude / n)) : Vec3::Zero();
+}
+
+/// Updates the contact's stored state (normal, normal_force, shear_force, touching) and
+/// returns the forces. k_n is the pair's normal stiffness; tan_phi the friction.
+inline ContactResult update_contact(Contact& c, const ContactKinematics& k, double k_n,
+                                    double stiffness_ratio, double tan_phi, double dt) {
+  Vec3 shear = c.touching ? rotate_shear_force(c.shear_force, c.normal, k.normal, k.spin_sum, dt)
+                          : Vec3::Zero();
+  const Vec3 vt = k.relative_velocity - k.relative_velocity.dot(k.normal) * k.normal;
+  shear -= (stiffness_ratio * k_n * dt) * vt;
+  const double fn = k_n * k.overlap;
+  const double cap = fn * tan_phi;
+  const double s2 = shear.squaredNorm();
+  ContactResult r;
+  if (s2 > cap * cap) {
+    shear *= cap / std::sqrt(s2);
+    r.sliding = true;
+  }
+  c.touching = true;
+  c.normal = k.normal;
+  c.normal_force = fn;
+  c.shear_force = shear;
+  r.force = fn * k.normal + shear;
+  r.moment_dir = k.normal.cross(shear);
+  return r;
+}
+
+/// A contact is sliding when |F_t| reaches F_n tan φ, to round-off.
+inline bool is_sliding(const Contact& c, double tan_phi) {
+  return c.touching && c.shear_force.norm() >= c.normal_force * tan_phi * (1 - 1e-9);
+}
+
+} // namespace gouge

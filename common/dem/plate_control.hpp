@@ -1,0 +1,79 @@
+// Boundary control of the top plate (the bottom plate is fixed):
+// - "plate_servo": vertical velocity from the normal-stress error (σ_n from the plate force);
+// - "plate_drive": constant velocity along x (drained shear);
+// - "shear_stress_servo": x velocity from the shear-stress error (creep test at constant τ).
+// The normal servo is proportional, v = clamp(gain · (σ − σ₀)/σ₀, ±v_max): the plate has no
+// inertia, so the gain sets the time constant H σ₀ / (M gain) of the layer's response.
+// The shear servo is a dead load: the plate (mass M) is pushed by τ₀ A and held back by the
+// sample, M dv/dt = (τ₀ − τ) A, so a layer that can no longer carry τ₀ accelerates the plate
+// to the cap (a rupture), while a layer that carries it creeps.
+#pragma once
+
+#include "effects/effect.hpp"
+
+namespace gouge {
+
+/// σ_n the sample and fluid exert on the top plate (Pa, compression positive).
+inline double top_plate_normal_stress(const Scene& s) {
+  return s.plates[kTop].force.y() / s.cell.area();
+}
+/// τ the sample exerts on the top plate against its motion along +x (Pa).
+inline double top_plate_shear_stress(const Scene& s) {
+  return -s.plates[kTop].force.x() / s.cell.area();
+}
+
+struct NormalStressServoParams {
+  double target_stress = 5e6; ///< Pa
+  double gain = 0.5;          ///< m/s per unit relative error
+  double max_velocity = 0.5;  ///< m/s
+};
+
+class NormalStressServo final : public Effect {
+public:
+  explicit NormalStressServo(NormalStressServoParams p) : params_(p) {}
+  std::string_view name() const override { return "plate_servo"; }
+  unsigned hooks() const override { return kBeforeIntegration; }
+  void before_integration(Scene& scene) override;
+  const NormalStressServoParams& params() const { return params_; }
+
+private:
+  NormalStressServoParams params_;
+};
+
+struct PlateDriveParams {
+  double velocity = 0.02; ///< m/s of the top plate along x
+};
+
+class PlateDrive final : public Effect {
+public:
+  explicit PlateDrive(PlateDriveParams p) : params_(p) {}
+  std::string_view name() const override { return "plate_drive"; }
+  unsigned hooks() const override { return kBeforeIntegration; }
+  void before_integration(Scene& scene) override {
+    scene.plates[kTop].velocity.x() = params_.velocity;
+  }
+
+private:
+  PlateDriveParams params_;
+};
+
+struct ShearStressControlParams {
+  double target_stress = 0;  ///< Pa
+  double plate_mass = 1e-6;  ///< kg, inertia of the loaded plate
+  double max_velocity = 1.0; ///< m/s
+};
+
+class ShearStressServo final : public Effect {
+public:
+  explicit ShearStressServo(ShearStressControlParams p) : params_(p) {}
+  std::string_view name() const override { return "shear_stress_servo"; }
+  unsigned hooks() const override { return kBeforeIntegration; }
+  void before_integration(Scene& scene) override;
+  void set_target(double pascal) { params_.target_stress = pascal; }
+  double target() const { return params_.target_stress; }
+
+private:
+  ShearStressControlParams params_;
+};
+
+} // namespace gouge

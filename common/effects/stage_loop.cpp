@@ -1,0 +1,80 @@
+#include "effects/stage_loop.hpp"
+
+#include "core/errors.hpp"
+#include "dem/observables.hpp"
+#include "io/progress.hpp"
+#include "io/stage_cli.hpp"
+#include "io/stage_io.hpp"
+
+namespace gouge {
+
+namespace {
+std::int64_t stage_start(Scene& scene, const std::string& stage) {
+  auto& g = scene.state["stage"];
+  auto& name = g["start_step"];
+  auto& which = g["stage_hash"];
+  // The stage's start is kept with a tag of its name, so that a later stage starts afresh.
+  std::int64_t tag = 1469598103; // FNV-1a of the name, 31 bits: stable across platforms
+  for (unsigned char ch : stage)
+    tag = ((tag ^ ch) * 16777619) & 0x7fffffff;
+  if (name.integer.size() != 1 || which.integer.size() != 1 || which.integer[0] != tag) {
+    name.integer = {scene.clock.step};
+    which.integer = {tag};
+  }
+  return name.integer[0];
+}
+} // namespace
+
+StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoopSettings& s,
+                            const CheckpointInfo& info, const StageHooks& hooks) {
+  Scene& scene = sim.scene();
+  const std::int64_t start = stage_start(scene, s.stage);
+  Progress progress(s.stage, s.max_steps, s.quiet, s.progress_interval);
+  auto write_state = [&](const std::string& path, const std::string& kind) {
+    series.save(scene);
+    CheckpointInfo i = info;
+    i.labels["checkpoint_kind"] = kind;
+    write_checkpoint(path, scene, i);
+  };
+  auto since_start = [&] { return scene.clock.step - start; };
+  if (series.rows() == 0) series.add_row(hooks.row(scene));
+  try {
+    while (true) {
+      if (s.max_steps > 0 && since_start() >= s.max_steps) {
+        progress.finish(since_start(), scene.clock.time, "max_steps reached");
+        return StageOutcome::MaxSteps;
+      }
+      if (interrupt_requested()) {
+        write_state(resume_path(s.out), "resumable");
+        throw Interrupted("at step " + std::to_string(scene.clock.step) +
+                          "; resumable checkpoint " + resume_path(s.out) +
+                          " (rerun with --resume)");
+      }
+      sim.step();
+      const std::int64_t k = since_start();
+      if (k % s.csv_interval == 0) {
+        check_finite(scene, s.max_speed);
+        series.add_row(hooks.row(scene));
+      }
+      if (k % s.check_interval == 0) {
+        check_finite(scene, s.max_speed);
+        if (hooks.done(scene)) {
+          if (k % s.csv_interval != 0) series.add_row(hooks.row(scene));
+          progress.finish(k, scene.clock.time, hooks.status ? hooks.status(scene) : "");
+          return StageOutcome::Done;
+        }
+      }
+      if (s.checkpoint_every > 0 && k % s.checkpoint_every == 0)
+        write_state(resume_path(s.out), "resumable");
+      progress.update(k, scene.clock.time, hooks.status ? hooks.status(scene) : "");
+    }
+  } catch (const NumericalError& e) {
+    try {
+      write_state(failure_path(s.out), "diagnostic");
+    } catch (const std::exception&) {
+    }
+    throw NumericalError(std::string(e.what()) + "; diagnostic checkpoint " + failure_path(s.out));
+  }
+}
+
+} // namespace gouge

@@ -1,0 +1,42 @@
+// HDF5 checkpoints (DESIGN.md §4): root attributes, /particles, /cell, /plates,
+// /contacts, and one group per Scene::state entry (e.g. /fluid). Writes go to a
+// temporary file in the same folder, renamed into place.
+#pragma once
+
+#include "core/scene.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gouge {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct CheckpointInfo {
+  int schema_version = kSchemaVersion;
+  std::string stage;         ///< "generate", "compact", "shear", "inject", ...
+  std::int64_t step = 0;     ///< copied from Scene::clock on write
+  double time = 0;           ///< s, copied from Scene::clock on write
+  std::string config_toml;   ///< the config file verbatim
+  std::string config_sha256;
+  std::string code_version = GOUGE_CODE_VERSION;
+  /// Further numeric root attributes: tau_ss, mu_ss, porosity_ss, critical_pressure, dt, ...
+  std::map<std::string, double> results;
+  /// Further string root attributes: config_overrides, snapshot label, ...
+  std::map<std::string, std::string> labels;
+};
+
+/// Writes atomically (temp file + rename). Only touching contacts are written.
+/// Throws UserError when the folder cannot be written.
+void write_checkpoint(const std::string& path, const Scene& scene, const CheckpointInfo& info);
+
+/// Reads a checkpoint. `accepted_stages` empty = any stage. Throws UserError with
+/// "<path>: <what>" for a missing or truncated file, a missing dataset
+/// ("<path>: /particles/radius: missing"), a wrong schema version or a wrong stage.
+/// Contacts are restored with touching = true; forces and torques are zero.
+Scene read_checkpoint(const std::string& path, CheckpointInfo* info,
+                      const std::vector<std::string>& accepted_stages);
+
+} // namespace gouge

@@ -1,0 +1,12 @@
+# One program per folder: stages/<name>/*.cpp -> build/bin/gouge-<name>.
+file(GLOB GOUGE_STAGE_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${GOUGE_STAGE_DIRS})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(name ${dir} NAME)
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(sources)
+      add_executable(gouge-${name} ${sources})
+      target_link_libraries(gouge-${name} PRIVATE gouge_common)
+    endif()
+  endif()
+endforeach()

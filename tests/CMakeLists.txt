@@ -1,0 +1,26 @@
+# One GoogleTest program per folder (tests/<dir>/*.cpp -> test_<dir>), so a
+# broken test in one area does not stop the others from building.
+include(GoogleTest)
+file(GLOB GOUGE_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${GOUGE_TEST_DIRS})
+  get_filename_component(name ${dir} NAME)
+  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "benchmarks")
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    if(sources)
+      add_executable(test_${name} ${sources})
+      target_link_libraries(test_${name} PRIVATE gouge_common GTest::gtest GTest::gtest_main)
+      target_compile_definitions(test_${name} PRIVATE
+        GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GOUGE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()
+
+# Benchmark programs print their figures; they are never run by ctest.
+# tests/benchmarks/<name>.cpp -> build/bin/bench-<name>
+file(GLOB GOUGE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
+foreach(src ${GOUGE_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(bench-${name} ${src})
+  target_link_libraries(bench-${name} PRIVATE gouge_common)
+endforeach()
