@@ -11,7 +11,10 @@ foreach(dir ${GOUGE_TEST_DIRS})
       target_link_libraries(test_${name} PRIVATE gouge_common GTest::gtest GTest::gtest_main)
       target_compile_definitions(test_${name} PRIVATE
         GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GOUGE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      # One OpenMP thread per test unless a test sets its own: ctest runs tests side by
+      # side, and oversubscribed OpenMP threads spin and crawl.
+      gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
     endif()
   endif()
 endforeach()

@@ -18,6 +18,9 @@ const toml::table* section(const toml::table& root, const std::string& name) {
 }
 
 void read_sample(TableReader r, SampleParams& p) {
+  // The size of the sample is what a scene is about: no silent default.
+  for (const char* key : {"count", "cell_x", "cell_z"})
+    if (!r.has(key)) r.fail(key, "is required");
   p.count = r.integer("count", p.count, 2, 10'000'000);
   p.diameter_min = r.number("diameter_min", p.diameter_min, Range::positive());
   p.diameter_max = r.number("diameter_max", p.diameter_max, Range::positive());

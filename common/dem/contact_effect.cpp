@@ -1,4 +1,5 @@
 #include "dem/contact_effect.hpp"
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -77,7 +78,7 @@ void ContactEffect::add_forces(Scene& scene) {
   const double tan_phi = tan_phi_;
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(contacts.size());
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (m >= min_parallel_items())
   for (std::ptrdiff_t k = 0; k < m; ++k) {
     Contact& c = contacts[k];
     ContactResult& r = results_[k];
@@ -130,7 +131,7 @@ void ContactEffect::add_forces(Scene& scene) {
   }
 
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t e = gather_offsets_[p]; e < gather_offsets_[p + 1]; ++e) {

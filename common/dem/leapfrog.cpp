@@ -1,4 +1,5 @@
 #include "dem/leapfrog.hpp"
+#include "core/parallel.hpp"
 
 #include <cmath>
 
@@ -9,7 +10,7 @@ void integrate_leapfrog(Scene& scene) {
   const double dt = scene.clock.dt;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
   const Vec3 plate_v[2] = {scene.plates[kBottom].velocity, scene.plates[kTop].velocity};
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     const int plate = Scene::plate_of_group(P.group[p]);
     if (plate >= 0) {

@@ -1,4 +1,5 @@
 #include "dem/local_damping.hpp"
+#include "core/parallel.hpp"
 
 namespace gouge {
 
@@ -14,7 +15,7 @@ void LocalDamping::before_integration(Scene& scene) {
   const double l = params_.coefficient;
   if (l == 0) return;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     if (!P.is_free(p)) continue;
     for (int k = 0; k < 3; ++k) {

@@ -1,4 +1,5 @@
 #include "dem/neighbour_search.hpp"
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,9 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   const auto& pos = scene.particles.position;
   const std::size_t n = pos.size();
   int exceeded = 0;
-#pragma omp parallel for schedule(static) reduction(| : exceeded)
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(|                                                                                    \
+              : exceeded) if (std::ptrdiff_t(n) >= min_parallel_items())
   for (std::size_t p = 0; p < n; ++p) {
     if (scene.cell.shortest(pos[p] - reference_positions_[p]).squaredNorm() > limit2) exceeded = 1;
   }
@@ -77,7 +80,7 @@ void NeighbourSearch::build(const Scene& scene,
 
   const double y_bottom = scene.plates[kBottom].position.y();
   const double y_top = scene.plates[kTop].position.y();
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = std::ptrdiff_t(n) >= min_parallel_items() ? omp_get_max_threads() : 1;
   std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> local(nthreads);
 #pragma omp parallel num_threads(nthreads)
   {

@@ -1,4 +1,5 @@
 #include "effects/simulation.hpp"
+#include "core/parallel.hpp"
 
 #include "dem/leapfrog.hpp"
 
@@ -29,7 +30,7 @@ void Simulation::step() {
   auto& P = scene_.particles;
   double t0 = now();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     P.force[p].setZero();
     P.torque[p].setZero();

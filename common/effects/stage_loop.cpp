@@ -9,7 +9,7 @@
 namespace gouge {
 
 namespace {
-std::int64_t stage_start(Scene& scene, const std::string& stage) {
+std::int64_t stage_start(Scene& scene, const std::string& stage, bool resuming) {
   auto& g = scene.state["stage"];
   auto& name = g["start_step"];
   auto& which = g["stage_hash"];
@@ -17,7 +17,8 @@ std::int64_t stage_start(Scene& scene, const std::string& stage) {
   std::int64_t tag = 1469598103; // FNV-1a of the name, 31 bits: stable across platforms
   for (unsigned char ch : stage)
     tag = ((tag ^ ch) * 16777619) & 0x7fffffff;
-  if (name.integer.size() != 1 || which.integer.size() != 1 || which.integer[0] != tag) {
+  if (!resuming || name.integer.size() != 1 || which.integer.size() != 1 ||
+      which.integer[0] != tag) {
     name.integer = {scene.clock.step};
     which.integer = {tag};
   }
@@ -28,7 +29,7 @@ std::int64_t stage_start(Scene& scene, const std::string& stage) {
 StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoopSettings& s,
                             const CheckpointInfo& info, const StageHooks& hooks) {
   Scene& scene = sim.scene();
-  const std::int64_t start = stage_start(scene, s.stage);
+  const std::int64_t start = stage_start(scene, s.stage, s.resuming);
   Progress progress(s.stage, s.max_steps, s.quiet, s.progress_interval);
   auto write_state = [&](const std::string& path, const std::string& kind) {
     series.save(scene);

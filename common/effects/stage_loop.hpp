@@ -24,6 +24,7 @@ struct StageLoopSettings {
   double max_speed = 100.0;          ///< m/s; a faster particle is a numerical failure
   bool quiet = false;
   double progress_interval = 2.0; ///< s of wall time
+  bool resuming = false;          ///< continue a run from its resumable checkpoint
 };
 
 enum class StageOutcome { Done, MaxSteps };
@@ -39,7 +40,7 @@ struct StageHooks {
 
 /// Runs until done() or max_steps. `info` is the base of every checkpoint written.
 /// The stage's first step is kept in scene.state["stage"], so a resumed run counts
-/// max_steps from the same start.
+/// max_steps from the same start; a run that is not resuming starts the count afresh.
 StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoopSettings& settings,
                             const CheckpointInfo& info, const StageHooks& hooks);
 

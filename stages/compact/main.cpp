@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
     ls.csv_interval = cfg.output.csv_interval;
     ls.check_interval = cp.check_interval;
     ls.quiet = o.quiet;
+    ls.resuming = o.resume;
     ls.progress_interval = cfg.output.progress_interval;
     CheckpointInfo info = output_info(cfg, "compact");
 

@@ -1,0 +1,12 @@
+// Threading policy. Loops over fewer items than min_parallel_items() run on one thread:
+// below it the cost of waking and joining the team exceeds the work, and oversubscribed
+// threads (tests running side by side) spin. Results never depend on it: every parallel
+// loop writes per item and gathers in a fixed order. The environment variable
+// GOUGE_MIN_PARALLEL_ITEMS overrides it (tests set 1 to run small scenes on all paths).
+#pragma once
+
+#include <cstddef>
+
+namespace gouge {
+std::ptrdiff_t min_parallel_items();
+}

@@ -1,0 +1,81 @@
+# gouge workflow. From the repository root:
+#   make -C pipeline                          # deps + build + demo pipeline into runs/demo/
+#   make -C pipeline test                     # deps + build + the whole test suite
+#   make -C pipeline CONFIG=configs/paper.toml  # the paper scene into runs/paper/
+#   make -C pipeline shear                    # rerun one stage (and what it needs)
+#   make -C pipeline -n                       # show the plan
+# A stage reruns when its input checkpoint, its config sections or its program change.
+
+ROOT    := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
+CONFIG  ?= configs/demo.toml
+CONFIG_PATH := $(abspath $(if $(filter /%,$(CONFIG)),$(CONFIG),$(ROOT)/$(CONFIG)))
+NAME    := $(basename $(notdir $(CONFIG_PATH)))
+RUN     ?= $(ROOT)/runs/$(NAME)
+BUILD   ?= $(ROOT)/build
+BIN     := $(BUILD)/bin
+THREADS ?= 0
+SET     ?=
+FLAGS   := --config $(CONFIG_PATH) --threads $(THREADS) $(foreach s,$(SET),--set $(s))
+
+# Debian 12 packages the build and the tests need (installed only when missing).
+PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
+            libsuitesparse-dev libhdf5-dev libvtk9-dev libgtest-dev libtomlplusplus-dev \
+            libcli11-dev
+# Only for the YADE side-by-side benchmarks.
+BENCH_PACKAGES := yade
+
+.PHONY: all deps bench-deps build test generate compact shear inject post clean-run FORCE
+all: compact
+
+deps:
+	@missing=""; for p in $(PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
+	else echo "deps: all packages present"; fi
+
+bench-deps:
+	@$(MAKE) --no-print-directory deps PACKAGES="$(BENCH_PACKAGES)"
+
+build: deps
+	@cmake -S $(ROOT) -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).cmake.log 2>&1 || { cat $(BUILD).cmake.log; exit 1; }
+	@cmake --build $(BUILD) -j$$(nproc)
+
+test: build
+	@cd $(BUILD) && ctest --output-on-failure -j$$(nproc) --timeout 900
+
+# --- stamps: one file per stage holding its config sections in normal form; rewritten
+# only when they change, so an edit to [inject] does not rerun shear.
+comma := ,
+space := $(empty) $(empty)
+SECTIONS_generate := sample
+SECTIONS_compact  := sample material time plate_servo output compact post
+STAMP = $(RUN)/.sections-$(1)
+define section_stamp
+$(RUN)/.sections-$(1): FORCE | build $(RUN)
+	@$(BIN)/gouge-config $(FLAGS) --sections $(subst $(space),$(comma),$(strip $(SECTIONS_$(1)))) > $$@.new
+	@cmp -s $$@.new $$@ && rm $$@.new || mv $$@.new $$@
+endef
+$(foreach s,generate compact,$(eval $(call section_stamp,$(s))))
+
+$(RUN):
+	@mkdir -p $@
+
+generate: $(RUN)/generate.h5
+compact: $(RUN)/compact.h5
+
+$(RUN)/generate.h5: $(call STAMP,generate) $(BIN)/gouge-generate
+	$(BIN)/gouge-generate $(FLAGS) --out $@
+
+$(RUN)/compact.h5: $(RUN)/generate.h5 $(call STAMP,compact) $(BIN)/gouge-compact
+	$(BIN)/gouge-compact $(FLAGS) --in $< --out $@
+
+$(BIN)/%: | build ;
+
+clean-run:
+	rm -rf $(RUN)
+
+FORCE:

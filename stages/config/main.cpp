@@ -1,0 +1,53 @@
+// gouge-config: validates a scene config and prints the named sections in a
+// normal form (sorted keys, --set applied). The Makefile stores each stage's
+// sections this way, so a stage reruns only when its own sections change.
+#include "config/scene_config.hpp"
+#include "core/errors.hpp"
+#include "io/stage_cli.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <toml++/toml.h>
+
+using namespace gouge;
+
+int main(int argc, char** argv) {
+  std::vector<std::string> sections;
+  StageSpec spec{
+      "gouge-config",
+      "Validate a scene config; print the named sections in normal form",
+      true,
+      false,
+      false,
+      false,
+      [&](CLI::App& app) {
+        app.add_option("--sections", sections, "sections to print (default: all)")->delimiter(',');
+      }};
+  return run_stage(argc, argv, spec, [&](const StageOptions& o) {
+    load_scene_config(o.config, o.set); // validates everything, or throws a one-line error
+    toml::table root = toml::parse_file(o.config);
+    for (const auto& s : o.set) {
+      // Re-apply overrides on the raw table so they show in the printed sections.
+      const auto eq = s.find('='), dot = s.find('.');
+      const std::string sec = s.substr(0, dot), key = s.substr(dot + 1, eq - dot - 1);
+      toml::table v;
+      try {
+        v = toml::parse("v = " + s.substr(eq + 1));
+      } catch (const toml::parse_error&) {
+        v = toml::table{{"v", s.substr(eq + 1)}};
+      }
+      if (!root.contains(sec)) root.insert(sec, toml::table{});
+      root.get_as<toml::table>(sec)->insert_or_assign(key, *v.get("v"));
+    }
+    toml::table out;
+    for (const auto& [k, v] : root) {
+      const std::string name(k.str());
+      bool wanted = sections.empty();
+      for (const auto& s : sections)
+        wanted = wanted || s == name;
+      if (wanted) out.insert(name, v);
+    }
+    std::cout << out << "\n";
+  });
+}

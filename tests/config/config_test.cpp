@@ -1,0 +1,83 @@
+// Config validation: every bad case is a one-line error naming the file and key path.
+#include "config/scene_config.hpp"
+#include "core/errors.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace gouge;
+
+namespace {
+const char* kGood = R"(
+[sample]
+count = 100
+cell_x = 1e-3
+cell_z = 1e-3
+[material]
+contact_modulus = 1e9
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& set = {}) {
+  try {
+    parse_scene_config(text, "scene.toml", set);
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST(Config, GoodFileLoadsWithDefaults) {
+  const SceneConfig c = parse_scene_config(kGood, "scene.toml", {});
+  EXPECT_EQ(c.sample.count, 100);
+  EXPECT_DOUBLE_EQ(c.material.stiffness_ratio, 0.25);
+  EXPECT_DOUBLE_EQ(c.compact.normal_stress, 5e6);
+  EXPECT_EQ(c.sha256.size(), 64u);
+}
+
+TEST(Config, UnknownKeyNamesFileSectionAndKey) {
+  const std::string e = error_of(std::string(kGood) + "[compact]\nnormal_stres = 5e6\n");
+  EXPECT_EQ(e, "scene.toml: [compact] normal_stres: unknown key");
+}
+
+TEST(Config, UnknownSection) {
+  EXPECT_EQ(error_of(std::string(kGood) + "[shaer]\nvelocity = 1\n"),
+            "scene.toml: [shaer]: unknown section");
+}
+
+TEST(Config, NegativeStiffnessIsOutOfRange) {
+  const std::string e = error_of(
+      "[sample]\ncount = 100\ncell_x = 1e-3\ncell_z = 1e-3\n[material]\ncontact_modulus = -1e9\n");
+  EXPECT_EQ(e, "scene.toml: [material] contact_modulus: must be > 0 (got -1e+09)");
+}
+
+TEST(Config, WrongType) {
+  EXPECT_EQ(error_of("[sample]\ncount = \"many\"\ncell_x = 1e-3\ncell_z = 1e-3\n"),
+            "scene.toml: [sample] count: must be an integer");
+  EXPECT_EQ(error_of(std::string(kGood) + "[compact]\neffects = \"contacts\"\n"),
+            "scene.toml: [compact] effects: must be an array of strings");
+}
+
+TEST(Config, MissingRequiredKey) {
+  EXPECT_EQ(error_of("[sample]\ncount = 100\ncell_x = 1e-3\n"),
+            "scene.toml: [sample] cell_z: is required");
+}
+
+TEST(Config, SyntaxErrorNamesLine) {
+  EXPECT_NE(error_of("[sample\ncount = 1\n").find("scene.toml:1:"), std::string::npos);
+}
+
+TEST(Config, UnstableStepRefusedUnlessForced) {
+  const std::string base = std::string(kGood) + "[time]\nstep_factor = 1.2\n";
+  EXPECT_NE(error_of(base).find("[time] step_factor"), std::string::npos);
+  EXPECT_EQ(error_of(base + "allow_unstable_step = true\n"), "");
+}
+
+TEST(Config, SetOverridesAndChecksItsForm) {
+  const SceneConfig c = parse_scene_config(kGood, "scene.toml", {"shear.velocity=0.05"});
+  EXPECT_DOUBLE_EQ(c.shear.velocity, 0.05);
+  EXPECT_NE(c.sha256, parse_scene_config(kGood, "scene.toml", {}).sha256);
+  EXPECT_EQ(error_of(kGood, {"shear.velocityy=1"}), "scene.toml: [shear] velocityy: unknown key");
+  EXPECT_NE(error_of(kGood, {"velocity"}).find("expected section.key=value"), std::string::npos);
+  EXPECT_EQ(error_of(kGood, {"material.contact_modulus=abc"}),
+            "scene.toml: [material] contact_modulus: must be a number");
+}
