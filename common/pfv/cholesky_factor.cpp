@@ -1,0 +1,94 @@
+#include "pfv/cholesky_factor.hpp"
+
+#include "core/errors.hpp"
+
+#include <cholmod.h>
+#include <chrono>
+#include <cstring>
+#include <string>
+
+namespace gouge::pfv {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+CholeskyFactor::CholeskyFactor() : common_(new cholmod_common) {
+  cholmod_start(common_);
+  common_->supernodal = CHOLMOD_SUPERNODAL;
+  common_->print = 0;
+  common_->error_handler = nullptr;
+}
+
+CholeskyFactor::~CholeskyFactor() {
+  if (factor_) cholmod_free_factor(&factor_, common_);
+  if (x_) cholmod_free_dense(&x_, common_);
+  if (y_) cholmod_free_dense(&y_, common_);
+  if (e_) cholmod_free_dense(&e_, common_);
+  cholmod_finish(common_);
+  delete common_;
+}
+
+double CholeskyFactor::factor_nonzeros() const {
+  if (!factor_) return 0;
+  if (factor_->is_super) return static_cast<double>(factor_->xsize);
+  return static_cast<double>(factor_->nzmax);
+}
+
+void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
+                               double* factorization_seconds) {
+  factored_ = false;
+  const auto nnz = static_cast<std::size_t>(a.column_start[a.n]);
+  cholmod_sparse* m = cholmod_allocate_sparse(a.n, a.n, nnz, 1, 1, -1, CHOLMOD_REAL, common_);
+  if (!m) throw NumericalError("pfv: CHOLMOD: cannot allocate the pressure matrix");
+  std::memcpy(m->p, a.column_start.data(), sizeof(int) * (a.n + 1));
+  std::memcpy(m->i, a.row.data(), sizeof(int) * nnz);
+  std::memcpy(m->x, a.value.data(), sizeof(double) * nnz);
+
+  const bool same_pattern =
+      factor_ && a.n == n_ && a.column_start == pattern_start_ && a.row == pattern_row_;
+  if (!same_pattern) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (factor_) cholmod_free_factor(&factor_, common_);
+    factor_ = cholmod_analyze(m, common_);
+    if (analysis_seconds) *analysis_seconds += seconds_since(t0);
+    if (!factor_) {
+      cholmod_free_sparse(&m, common_);
+      throw NumericalError("pfv: CHOLMOD analysis failed (status " +
+                           std::to_string(common_->status) + ")");
+    }
+    n_ = a.n;
+    pattern_start_ = a.column_start;
+    pattern_row_ = a.row;
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const int ok = cholmod_factorize(m, factor_, common_);
+  if (factorization_seconds) *factorization_seconds += seconds_since(t1);
+  cholmod_free_sparse(&m, common_);
+  if (!ok || common_->status == CHOLMOD_NOT_POSDEF ||
+      factor_->minor < static_cast<std::size_t>(a.n))
+    throw NumericalError("pfv: CHOLMOD factorization of the pressure matrix failed (not positive "
+                         "definite at column " +
+                         std::to_string(factor_->minor) + " of " + std::to_string(a.n) + ")");
+  factored_ = true;
+}
+
+void CholeskyFactor::solve(const double* b, double* x) {
+  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  cholmod_dense rhs;
+  rhs.nrow = static_cast<std::size_t>(n_);
+  rhs.ncol = 1;
+  rhs.nzmax = static_cast<std::size_t>(n_);
+  rhs.d = static_cast<std::size_t>(n_);
+  rhs.x = const_cast<double*>(b);
+  rhs.z = nullptr;
+  rhs.xtype = CHOLMOD_REAL;
+  rhs.dtype = CHOLMOD_DOUBLE;
+  if (!cholmod_solve2(CHOLMOD_A, factor_, &rhs, nullptr, &x_, nullptr, &y_, &e_, common_))
+    throw NumericalError("pfv: CHOLMOD solve failed");
+  std::memmove(x, x_->x, sizeof(double) * static_cast<std::size_t>(n_));
+}
+
+} // namespace gouge::pfv

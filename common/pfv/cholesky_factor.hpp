@@ -1,0 +1,55 @@
+// Sparse Cholesky factor of a symmetric positive definite matrix (CHOLMOD,
+// supernodal). The symbolic analysis (fill-reducing ordering) is kept and
+// reused when the next matrix has the same pattern; the numeric factor is
+// reused for every solve until the next factorize().
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+struct cholmod_common_struct;
+struct cholmod_factor_struct;
+struct cholmod_dense_struct;
+
+namespace gouge::pfv {
+
+/// Lower triangle (row >= column) of a symmetric matrix, compressed by column,
+/// row indices sorted within each column.
+struct LowerCsc {
+  int n = 0;
+  std::vector<int> column_start; ///< size n + 1
+  std::vector<int> row;
+  std::vector<double> value;
+};
+
+class CholeskyFactor {
+public:
+  CholeskyFactor();
+  ~CholeskyFactor();
+  CholeskyFactor(const CholeskyFactor&) = delete;
+  CholeskyFactor& operator=(const CholeskyFactor&) = delete;
+
+  /// Factorizes A. Throws NumericalError if A is not positive definite.
+  /// Adds the wall-clock seconds of the analysis and the numeric factorization.
+  void factorize(const LowerCsc& a, double* analysis_seconds = nullptr,
+                 double* factorization_seconds = nullptr);
+  /// x = A^-1 b with the current factor (b and x of size n; they may alias).
+  void solve(const double* b, double* x);
+
+  bool ready() const { return factor_ != nullptr && factored_; }
+  int size() const { return n_; }
+  /// Non-zeros of the factor L.
+  double factor_nonzeros() const;
+
+private:
+  cholmod_common_struct* common_ = nullptr;
+  cholmod_factor_struct* factor_ = nullptr;
+  cholmod_dense_struct* x_ = nullptr;
+  cholmod_dense_struct* y_ = nullptr;
+  cholmod_dense_struct* e_ = nullptr;
+  int n_ = 0;
+  bool factored_ = false;
+  std::vector<int> pattern_start_, pattern_row_; ///< pattern of the analysed matrix
+};
+
+} // namespace gouge::pfv

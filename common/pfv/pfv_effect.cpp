@@ -1,0 +1,357 @@
+#include "pfv/pfv_effect.hpp"
+
+#include "core/errors.hpp"
+#include "pfv/fluid_forces.hpp"
+#include "pfv/periodic_triangulation.hpp"
+#include "pfv/pore_geometry.hpp"
+#include "pfv/pore_network_builder.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <unordered_map>
+
+namespace gouge::pfv {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+NetworkOptions network_options(const FluidParams& p) {
+  NetworkOptions o;
+  o.viscosity = p.viscosity;
+  o.min_fluid_fraction = p.min_fluid_fraction;
+  return o;
+}
+
+/// The packing as it is now, positions wrapped as the scene keeps them.
+MeshFrame reference_frame(const Scene& scene) {
+  MeshFrame f;
+  f.position = scene.particles.position;
+  f.radius = scene.particles.radius;
+  f.cell_size = scene.cell.size;
+  f.plate_y = {scene.plates[kBottom].position.y(), scene.plates[kTop].position.y()};
+  return f;
+}
+
+StateArray real_array(std::vector<double> v, std::size_t columns = 1) {
+  StateArray a;
+  a.real = std::move(v);
+  a.columns = columns;
+  return a;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      out[3 * i + k] = v[i][k];
+  return out;
+}
+
+std::vector<double> frame_numbers(const MeshFrame& f) {
+  return {f.cell_size.x(), f.cell_size.y(), f.cell_size.z(), f.plate_y[kBottom], f.plate_y[kTop]};
+}
+
+const StateArray& state_entry(const StateGroup& g, const std::string& name, std::size_t size) {
+  const auto it = g.find(name);
+  if (it == g.end()) throw UserError("/fluid/" + name + ": missing");
+  const std::size_t have =
+      it->second.real.empty() ? it->second.integer.size() : it->second.real.size();
+  if (have != size)
+    throw UserError("/fluid/" + name + ": has " + std::to_string(have) + " values, expected " +
+                    std::to_string(size));
+  return it->second;
+}
+
+void read_frame(const StateGroup& g, const std::string& prefix, std::size_t n, MeshFrame& f) {
+  const auto& pos = state_entry(g, prefix + "_position", 3 * n).real;
+  const auto& num = state_entry(g, prefix + "_frame", 5).real;
+  f.position.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    f.position[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+  f.cell_size = Vec3(num[0], num[1], num[2]);
+  f.plate_y = {num[3], num[4]};
+}
+
+void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_fluid_fraction,
+                     std::vector<double>& fluid, std::vector<double>* region) {
+  const auto nc = static_cast<std::int64_t>(net.cell_count());
+  fluid.resize(nc);
+  if (region) region->resize(nc);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t c = 0; c < nc; ++c) {
+    const auto& cell = net.topology.cells[c];
+    fluid[c] = cell_volume(frame, cell, min_fluid_fraction).fluid;
+    if (region) (*region)[c] = region_volume(frame, cell);
+  }
+}
+
+} // namespace
+
+double fluid_bulk_modulus(const FluidParams& p) {
+  if (p.saturation >= 1.0) return p.bulk_modulus;
+  return 1.0 / (p.saturation / p.bulk_modulus + (1.0 - p.saturation) / p.air_bulk_modulus);
+}
+
+PfvEffect::PfvEffect(const FluidParams& params, const Scene& scene)
+    : params_(params), bulk_modulus_(fluid_bulk_modulus(params)) {
+  if (scene.particles.size() < 4) throw UserError("pfv: the scene needs at least 4 particles");
+  if (scene.state.count("fluid")) {
+    restore(scene);
+  } else {
+    NetworkBuildTimes times;
+    network_ = build_pore_network(reference_frame(scene), network_options(params_), &times);
+    timings_.triangulation = times.triangulation;
+    timings_.geometry = times.geometry;
+    timings_.remeshes = 1;
+    pressure_.assign(network_.cell_count(), 0.0);
+  }
+  force_.assign(scene.particles.size(), Vec3::Zero());
+  update_forces();
+}
+
+void PfvEffect::set_plate_pressure(int plate, double pascal) {
+  if (!boundary_.plate_dirichlet[plate]) system_dirty_ = true;
+  boundary_.plate_dirichlet[plate] = true;
+  boundary_.plate_pressure[plate] = pascal;
+}
+
+void PfvEffect::set_no_flux(int plate) {
+  if (boundary_.plate_dirichlet[plate]) system_dirty_ = true;
+  boundary_.plate_dirichlet[plate] = false;
+  boundary_.plate_pressure[plate] = 0.0;
+}
+
+void PfvEffect::set_pressure_gradient(const Vec3& gradient) {
+  boundary_.gradient = gradient;
+}
+
+PressureStats PfvEffect::pressure_stats() const {
+  PressureStats s;
+  if (pressure_.empty()) return s;
+  double weighted = 0, volume = 0;
+  s.min = std::numeric_limits<double>::infinity();
+  s.max = -s.min;
+  for (std::size_t c = 0; c < pressure_.size(); ++c) {
+    weighted += pressure_[c] * network_.fluid_volume[c];
+    volume += network_.fluid_volume[c];
+    s.min = std::min(s.min, pressure_[c]);
+    s.max = std::max(s.max, pressure_[c]);
+  }
+  s.mean = volume > 0 ? weighted / volume : 0.0;
+  return s;
+}
+
+MeshFrame PfvEffect::frame_of(const Scene& scene, const MeshFrame& reference) const {
+  MeshFrame f;
+  const std::size_t n = scene.particles.size();
+  f.position.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3& ref = reference.position[p];
+    f.position[p] = ref + scene.cell.shortest(scene.particles.position[p] - ref);
+  }
+  f.radius = scene.particles.radius;
+  f.cell_size = scene.cell.size;
+  f.plate_y = {scene.plates[kBottom].position.y(), scene.plates[kTop].position.y()};
+  return f;
+}
+
+void PfvEffect::carry_pressure(const PoreNetwork& old_net, const std::vector<double>& old_p) {
+  // Cells that survive the remesh keep their pressure; a new cell takes the
+  // mean, over its spheres, of the mean pressure of the old cells around each.
+  std::unordered_map<CellKey, double, CellKeyHash> kept;
+  kept.reserve(old_net.cell_count());
+  const std::size_t np = old_net.frame.position.size();
+  std::vector<double> sum(np, 0.0);
+  std::vector<int> count(np, 0);
+  for (std::size_t c = 0; c < old_net.cell_count(); ++c) {
+    kept.emplace(periodic_cell_key(old_net.topology.cells[c]), old_p[c]);
+    for (const MeshVertex& v : old_net.topology.cells[c])
+      if (!v.is_plate()) {
+        sum[v.particle] += old_p[c];
+        ++count[v.particle];
+      }
+  }
+  const std::size_t nc = network_.cell_count();
+  pressure_.assign(nc, 0.0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto it = kept.find(periodic_cell_key(network_.topology.cells[c]));
+    if (it != kept.end()) {
+      pressure_[c] = it->second;
+      continue;
+    }
+    double s = 0;
+    int m = 0;
+    for (const MeshVertex& v : network_.topology.cells[c])
+      if (!v.is_plate() && count[v.particle] > 0) {
+        s += sum[v.particle] / count[v.particle];
+        ++m;
+      }
+    pressure_[c] = m > 0 ? s / m : 0.0;
+  }
+}
+
+void PfvEffect::remesh(const Scene& scene) {
+  PoreNetwork old = std::move(network_);
+  NetworkBuildTimes times;
+  network_ = build_pore_network(reference_frame(scene), network_options(params_), &times);
+  timings_.triangulation = times.triangulation;
+  timings_.geometry = times.geometry;
+  timings_.assembly = timings_.analysis = timings_.factorization = 0;
+  ++timings_.remeshes;
+  carry_pressure(old, pressure_);
+  // The previous fluid step's positions, continued from the new reference, give
+  // the new cells' volumes at that time: dV/dt stays a difference over one mesh.
+  const MeshFrame& ref = network_.frame;
+  for (std::size_t p = 0; p < ref.position.size(); ++p)
+    last_frame_.position[p] =
+        ref.position[p] + scene.cell.shortest(last_frame_.position[p] - ref.position[p]);
+  compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
+  system_dirty_ = true;
+  remesh_step_ = scene.clock.step;
+}
+
+void PfvEffect::before_forces(Scene& scene) {
+  ++timings_.steps;
+  const std::int64_t step = scene.clock.step;
+  if (!started_) {
+    last_frame_ = frame_of(scene, network_.frame);
+    compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
+    solve_step_ = step;
+    remesh_step_ = step;
+    started_ = true;
+    return;
+  }
+  if (step - solve_step_ < params_.solve_interval) return;
+  const double dt = static_cast<double>(step - solve_step_) * scene.clock.dt;
+  if (!(dt > 0)) return;
+
+  auto t0 = std::chrono::steady_clock::now();
+  MeshFrame now = frame_of(scene, network_.frame);
+  compute_volumes(network_, now, params_.min_fluid_fraction, volume_now_, &region_now_);
+  bool deformed = false;
+  const auto nc = static_cast<std::int64_t>(network_.cell_count());
+  {
+    double mean = 0;
+    for (double v : network_.region_volume)
+      mean += v;
+    mean /= std::max<std::int64_t>(1, nc);
+    const double tol = params_.remesh_strain_tolerance;
+#pragma omp parallel for schedule(static) reduction(|| : deformed)
+    for (std::int64_t c = 0; c < nc; ++c) {
+      const double v0 = network_.region_volume[c];
+      const bool tet = network_.plate_mask[c] == 0;
+      if ((tet && region_now_[c] <= 0) || std::abs(region_now_[c] - v0) > tol * std::max(v0, mean))
+        deformed = true;
+    }
+  }
+  {
+    // Positions are continued from the reference by the shortest periodic
+    // displacement, which is only right below half a period: remesh well before.
+    const double limit = 0.25 * std::min(scene.cell.size.x(), scene.cell.size.z());
+    const auto np = static_cast<std::int64_t>(now.position.size());
+#pragma omp parallel for schedule(static) reduction(|| : deformed)
+    for (std::int64_t p = 0; p < np; ++p)
+      if ((now.position[p] - network_.frame.position[p]).norm() > limit) deformed = true;
+  }
+  timings_.volume_update += seconds_since(t0);
+
+  if (deformed || step - remesh_step_ >= params_.remesh_interval) {
+    remesh(scene);
+    now = network_.frame;
+    volume_now_ = network_.fluid_volume;
+  }
+
+  if (system_dirty_ || dt != factored_dt_) {
+    std::vector<double> storage(network_.cell_count());
+    for (std::size_t c = 0; c < storage.size(); ++c)
+      storage[c] = network_.fluid_volume[c] / (bulk_modulus_ * dt);
+    solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &timings_.assembly,
+                    &timings_.analysis, &timings_.factorization);
+    factored_dt_ = dt;
+    system_dirty_ = false;
+  }
+
+  t0 = std::chrono::steady_clock::now();
+  volume_rate_.resize(network_.cell_count());
+  for (std::size_t c = 0; c < volume_rate_.size(); ++c)
+    volume_rate_[c] = (volume_now_[c] - last_volume_[c]) / dt;
+  solver_.solve(network_, pressure_, volume_rate_, boundary_, pressure_);
+  for (double p : pressure_)
+    if (!std::isfinite(p))
+      throw NumericalError("pfv: non-finite pore pressure at step " + std::to_string(step));
+  timings_.solve += seconds_since(t0);
+  ++timings_.fluid_steps;
+
+  last_volume_.swap(volume_now_);
+  last_frame_ = std::move(now);
+  solve_step_ = step;
+  update_forces();
+}
+
+void PfvEffect::update_forces() {
+  const auto t0 = std::chrono::steady_clock::now();
+  drop_.resize(network_.throat_count());
+  throat_pressure_drops(network_, pressure_, boundary_.gradient, drop_);
+  particle_fluid_forces(network_, drop_, force_);
+  plate_force_ = plate_fluid_forces(network_, pressure_);
+  timings_.forces += seconds_since(t0);
+}
+
+void PfvEffect::add_forces(Scene& scene) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto n = static_cast<std::int64_t>(scene.particles.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t p = 0; p < n; ++p)
+    scene.particles.force[p] += force_[p];
+  for (int k = 0; k < 2; ++k)
+    scene.plates[k].force += plate_force_[k];
+  timings_.forces += seconds_since(t0);
+}
+
+void PfvEffect::save_state(Scene& scene) const {
+  StateGroup g;
+  g["remesh_position"] = real_array(flatten(network_.frame.position), 3);
+  g["remesh_frame"] = real_array(frame_numbers(network_.frame));
+  if (started_) {
+    g["last_solve_position"] = real_array(flatten(last_frame_.position), 3);
+    g["last_solve_frame"] = real_array(frame_numbers(last_frame_));
+    g["last_solve_fluid_volume"] = real_array(last_volume_);
+  }
+  g["pressure"] = real_array(pressure_);
+  StateArray steps;
+  steps.integer = {remesh_step_, solve_step_, started_ ? 1 : 0,
+                   static_cast<std::int64_t>(network_.cell_count())};
+  g["steps"] = steps;
+  scene.state["fluid"] = std::move(g);
+}
+
+void PfvEffect::restore(const Scene& scene) {
+  const StateGroup& g = scene.state.at("fluid");
+  const std::size_t n = scene.particles.size();
+  const auto& steps = state_entry(g, "steps", 4).integer;
+  MeshFrame ref;
+  read_frame(g, "remesh", n, ref);
+  ref.radius = scene.particles.radius;
+  network_ = build_pore_network(ref, network_options(params_));
+  const auto nc = static_cast<std::size_t>(steps[3]);
+  if (network_.cell_count() != nc)
+    throw UserError("/fluid/steps: the saved mesh had " + std::to_string(nc) +
+                    " cells, the rebuilt one has " + std::to_string(network_.cell_count()));
+  pressure_ = state_entry(g, "pressure", nc).real;
+  remesh_step_ = steps[0];
+  solve_step_ = steps[1];
+  started_ = steps[2] != 0;
+  if (started_) {
+    read_frame(g, "last_solve", n, last_frame_);
+    last_frame_.radius = scene.particles.radius;
+    last_volume_ = state_entry(g, "last_solve_fluid_volume", nc).real;
+  }
+}
+
+} // namespace gouge::pfv

@@ -1,0 +1,114 @@
+// The "pfv" effect: the compressible pore fluid of DEM-PFV (SI section 1;
+// DESIGN.md §2 "PFV fluid"). Before the forces of a step it keeps the pore
+// network up to date (remesh every [fluid].remesh_interval steps, or earlier
+// when a cell's volume changed by remesh_strain_tolerance) and every
+// solve_interval steps takes one backward-Euler fluid step (SI eq. 8) over the
+// elapsed time, with dV/dt from the fluid volumes at the two ends of it; at the
+// forces hook it adds the fluid forces of the latest pressure field (SI eq. 9).
+//
+// Boundaries: both plates no-flux by default; set_plate_pressure() imposes a
+// pressure on the cells touching a plate. Restart: save_state() writes
+// everything needed to continue bit-identically into scene.state["fluid"], and
+// the constructor restores from it when present.
+#pragma once
+
+#include "config/scene_config.hpp"
+#include "effects/effect.hpp"
+#include "pfv/pore_network.hpp"
+#include "pfv/pressure_solver.hpp"
+
+#include <array>
+#include <span>
+#include <vector>
+
+namespace gouge::pfv {
+
+/// Wall-clock seconds. The remesh figures are those of the latest remesh (with
+/// the factorization that follows it); the step figures are accumulated.
+struct PfvTimings {
+  double triangulation = 0;
+  double geometry = 0;
+  double assembly = 0;
+  double analysis = 0;
+  double factorization = 0;
+  double volume_update = 0; ///< accumulated over fluid steps
+  double solve = 0;         ///< accumulated over fluid steps
+  double forces = 0;        ///< accumulated over fluid steps and steps
+  std::int64_t remeshes = 0;
+  std::int64_t fluid_steps = 0;
+  std::int64_t steps = 0;
+  double remesh_total() const {
+    return triangulation + geometry + assembly + analysis + factorization;
+  }
+};
+
+struct PressureStats {
+  double mean = 0; ///< Pa, weighted by the cells' fluid volumes
+  double min = 0;  ///< Pa
+  double max = 0;  ///< Pa
+};
+
+/// K_f from [fluid]: the water modulus, or SI eq. 5 for a saturation below 1.
+double fluid_bulk_modulus(const FluidParams& p);
+
+class PfvEffect final : public Effect {
+public:
+  /// Builds the pore network of the scene's packing, or the one saved in
+  /// scene.state["fluid"] with its pressures when present.
+  PfvEffect(const FluidParams& params, const Scene& scene);
+
+  std::string_view name() const override { return "pfv"; }
+  unsigned hooks() const override { return kBeforeForces | kForces; }
+  void before_forces(Scene& scene) override;
+  void add_forces(Scene& scene) override;
+
+  /// Imposes `pascal` on the cells touching the plate (kBottom or kTop).
+  void set_plate_pressure(int plate, double pascal);
+  /// Makes the plate impervious (the default for both).
+  void set_no_flux(int plate);
+  /// Macroscopic pressure gradient across the periodic directions (x, z), Pa/m.
+  void set_pressure_gradient(const Vec3& gradient);
+
+  PressureStats pressure_stats() const;
+  std::size_t cell_count() const { return network_.cell_count(); }
+  const PoreNetwork& network() const { return network_; }
+  std::span<const double> pressure() const { return pressure_; }
+  const PfvTimings& timings() const { return timings_; }
+  double bulk_modulus() const { return bulk_modulus_; }
+  /// Fluid force on each particle from the latest pressure field, N.
+  std::span<const Vec3> particle_forces() const { return force_; }
+  /// Fluid force on each plate from the latest pressure field, N.
+  const std::array<Vec3, 2>& plate_forces() const { return plate_force_; }
+
+  /// Writes the restart state into scene.state["fluid"].
+  void save_state(Scene& scene) const;
+
+private:
+  MeshFrame frame_of(const Scene& scene, const MeshFrame& reference) const;
+  void remesh(const Scene& scene);
+  void carry_pressure(const PoreNetwork& old_network, const std::vector<double>& old_pressure);
+  void update_forces();
+  void restore(const Scene& scene);
+
+  FluidParams params_;
+  double bulk_modulus_ = 0;
+  PoreNetwork network_;
+  PressureSolver solver_;
+  PressureBoundary boundary_;
+  bool system_dirty_ = true;
+  double factored_dt_ = 0;
+
+  std::vector<double> pressure_;
+  std::vector<double> last_volume_; ///< fluid volumes at the last fluid step
+  MeshFrame last_frame_;            ///< positions at the last fluid step (continuous)
+  std::int64_t remesh_step_ = 0;
+  std::int64_t solve_step_ = 0;
+  bool started_ = false;
+
+  std::vector<double> volume_now_, region_now_, volume_rate_, drop_;
+  std::vector<Vec3> force_;
+  std::array<Vec3, 2> plate_force_{Vec3::Zero(), Vec3::Zero()};
+  PfvTimings timings_;
+};
+
+} // namespace gouge::pfv

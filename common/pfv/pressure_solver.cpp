@@ -1,0 +1,140 @@
+#include "pfv/pressure_solver.hpp"
+
+#include "core/errors.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace gouge::pfv {
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+double throat_pressure_jump(const PoreNetwork& net, std::size_t t, const Vec3& g) {
+  const auto& s = net.throat_shift[t];
+  return g.x() * s[0] * net.frame.cell_size.x() + g.z() * s[1] * net.frame.cell_size.z();
+}
+
+double PressureSolver::known_value(const PoreNetwork& net, std::size_t c,
+                                   const PressureBoundary& bc) const {
+  if (static_cast<std::int64_t>(c) == pinned_) return 0.0;
+  for (int k = 0; k < 2; ++k)
+    if (dirichlet_[k] && net.touches_plate(c, k)) return bc.plate_pressure[k];
+  return 0.0;
+}
+
+void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> storage,
+                             const std::array<bool, 2>& plate_dirichlet, std::int64_t pinned_cell,
+                             double* assembly_seconds, double* analysis_seconds,
+                             double* factorization_seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t nc = net.cell_count();
+  dirichlet_ = plate_dirichlet;
+  pinned_ = pinned_cell;
+  storage_.assign(storage.begin(), storage.end());
+  row_.assign(nc, -1);
+  int n = 0;
+  for (std::size_t c = 0; c < nc; ++c) {
+    bool known = static_cast<std::int64_t>(c) == pinned_cell;
+    for (int k = 0; k < 2; ++k)
+      known = known || (dirichlet_[k] && net.touches_plate(c, k));
+    if (!known) row_[c] = n++;
+  }
+  if (n == 0) throw NumericalError("pfv: every pore cell has an imposed pressure");
+
+  // Diagonal and off-diagonal entries, column by column (column = unknown of cell c).
+  std::vector<std::int32_t> cell_of(n);
+  for (std::size_t c = 0; c < nc; ++c)
+    if (row_[c] >= 0) cell_of[row_[c]] = static_cast<std::int32_t>(c);
+  std::vector<double> diag(n, 0.0);
+  double diag_sum = 0;
+  for (int j = 0; j < n; ++j) {
+    const std::size_t c = cell_of[j];
+    double d = storage_[c];
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t e = net.cell_throat[c][f];
+      const auto t = static_cast<std::size_t>(e / 2);
+      if (net.throat_cells[t][0] != net.throat_cells[t][1]) d += net.conductance[t];
+    }
+    diag[j] = d;
+    diag_sum += d;
+  }
+  // A cell cut off from every other (all its throats closed, no storage) would
+  // make the matrix singular; a diagonal 1e-12 of the mean keeps it definite
+  // and leaves its pressure at its old value.
+  const double floor = 1e-12 * diag_sum / n;
+  for (int j = 0; j < n; ++j)
+    if (diag[j] < floor) {
+      storage_[cell_of[j]] += floor - diag[j];
+      diag[j] = floor;
+    }
+
+  LowerCsc a;
+  a.n = n;
+  a.column_start.assign(n + 1, 0);
+  a.row.reserve(static_cast<std::size_t>(n) * 3);
+  a.value.reserve(static_cast<std::size_t>(n) * 3);
+  std::array<std::pair<int, double>, 5> entries;
+  for (int j = 0; j < n; ++j) {
+    const std::size_t c = cell_of[j];
+    int m = 0;
+    entries[m++] = {j, diag[j]};
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t e = net.cell_throat[c][f];
+      const auto t = static_cast<std::size_t>(e / 2);
+      const std::size_t other = static_cast<std::size_t>(net.throat_cells[t][1 - (e & 1)]);
+      if (other == c || row_[other] < 0 || row_[other] < j) continue;
+      entries[m++] = {row_[other], -net.conductance[t]};
+    }
+    for (int q = 1; q < m; ++q) // insertion sort of at most 5 entries
+      for (int u = q; u > 0 && entries[u].first < entries[u - 1].first; --u)
+        std::swap(entries[u], entries[u - 1]);
+    for (int q = 0; q < m; ++q) {
+      if (q > 0 && entries[q].first == entries[q - 1].first) {
+        a.value.back() += entries[q].second; // two throats to the same cell (small periods)
+      } else {
+        a.row.push_back(entries[q].first);
+        a.value.push_back(entries[q].second);
+      }
+    }
+    a.column_start[j + 1] = static_cast<int>(a.row.size());
+  }
+  if (assembly_seconds) *assembly_seconds += seconds_since(t0);
+  factor_.factorize(a, analysis_seconds, factorization_seconds);
+}
+
+void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_pressure,
+                           std::span<const double> volume_rate, const PressureBoundary& bc,
+                           std::span<double> pressure) {
+  if (!prepared()) throw NumericalError("pfv: pressure solve before the system was prepared");
+  const auto nc = static_cast<std::int64_t>(net.cell_count());
+  rhs_.assign(static_cast<std::size_t>(factor_.size()), 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t c = 0; c < nc; ++c) {
+    if (row_[c] < 0) continue;
+    double b = storage_[c] * old_pressure[c] - volume_rate[c];
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t e = net.cell_throat[c][f];
+      const auto t = static_cast<std::size_t>(e / 2);
+      const int side = e & 1;
+      const auto other = static_cast<std::size_t>(net.throat_cells[t][1 - side]);
+      const double k = net.conductance[t];
+      // Flux out of c through t is k (P_c - P_other - jump) seen from a; the jump
+      // changes sign seen from b.
+      const double jump = throat_pressure_jump(net, t, bc.gradient);
+      b += side == 0 ? k * jump : -k * jump;
+      if (row_[other] < 0 && other != static_cast<std::size_t>(c))
+        b += k * known_value(net, other, bc);
+    }
+    rhs_[row_[c]] = b;
+  }
+  factor_.solve(rhs_.data(), rhs_.data());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t c = 0; c < nc; ++c)
+    pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_value(net, c, bc);
+}
+
+} // namespace gouge::pfv

@@ -1,0 +1,65 @@
+// The implicit pressure equation of the compressible PFV fluid (SI eq. 8,
+// backward Euler), for all cells at once:
+//   (zeta_i + sum_j k_ij) P_i - sum_j k_ij P_j = zeta_i P_i^{t-1} - dV_i/dt,
+//   zeta_i = V_f,i / (K_f dt).
+// Cells touching a plate with an imposed pressure are known (Dirichlet); every
+// other boundary is no-flux. An optional macroscopic pressure gradient G adds
+// the jump G . (s_x L_x, 0, s_z L_z) across the periodic faces, so that the
+// pressure is P = G . x + (a periodic field). The matrix is SPD (an M-matrix);
+// it is factorized once per remesh and reused for every solve until then.
+#pragma once
+
+#include "pfv/cholesky_factor.hpp"
+#include "pfv/pore_network.hpp"
+
+#include <array>
+#include <span>
+#include <vector>
+
+namespace gouge::pfv {
+
+struct PressureBoundary {
+  std::array<bool, 2> plate_dirichlet{false, false}; ///< kBottom, kTop: pressure imposed
+  std::array<double, 2> plate_pressure{0.0, 0.0};    ///< Pa, where imposed
+  Vec3 gradient = Vec3::Zero(); ///< Pa/m, macroscopic gradient; x and z are used
+};
+
+/// Pressure at b's image minus pressure at a, for throat t (the drop from a to b is the negative).
+double throat_pressure_jump(const PoreNetwork& net, std::size_t t, const Vec3& gradient);
+
+class PressureSolver {
+public:
+  /// Assembles and factorizes. storage[c] = zeta_c (m^3/Pa per fluid step, may
+  /// be 0 for a steady problem); pinned_cell >= 0 also makes that cell known
+  /// (P = 0), which removes the constant null space of a closed steady problem.
+  void prepare(const PoreNetwork& net, std::span<const double> storage,
+               const std::array<bool, 2>& plate_dirichlet, std::int64_t pinned_cell = -1,
+               double* assembly_seconds = nullptr, double* analysis_seconds = nullptr,
+               double* factorization_seconds = nullptr);
+
+  /// Solves SI eq. 8 from the previous pressures and the fluid volume rates
+  /// dV_c/dt (m^3/s) and writes every cell's pressure (known cells get their
+  /// imposed value). `pressure` may be `old_pressure`.
+  void solve(const PoreNetwork& net, std::span<const double> old_pressure,
+             std::span<const double> volume_rate, const PressureBoundary& bc,
+             std::span<double> pressure);
+
+  bool prepared() const { return factor_.ready(); }
+  /// True for the cells whose pressure is imposed in the prepared system.
+  bool is_known(std::size_t cell) const { return row_[cell] < 0; }
+  std::size_t unknowns() const { return static_cast<std::size_t>(factor_.size()); }
+  double factor_nonzeros() const { return factor_.factor_nonzeros(); }
+  const std::array<bool, 2>& plate_dirichlet() const { return dirichlet_; }
+
+private:
+  double known_value(const PoreNetwork& net, std::size_t cell, const PressureBoundary& bc) const;
+
+  CholeskyFactor factor_;
+  std::vector<std::int32_t> row_; ///< per cell: its unknown's index, -1 when known
+  std::vector<double> storage_;   ///< zeta per cell, with the floor of isolated cells
+  std::array<bool, 2> dirichlet_{false, false};
+  std::int64_t pinned_ = -1;
+  std::vector<double> rhs_;
+};
+
+} // namespace gouge::pfv

@@ -1,0 +1,120 @@
+// Fluid forces on the spheres and plates (SI eq. 9, Chareyre et al. 2012).
+#include "packings.hpp"
+#include "pfv/fluid_forces.hpp"
+#include "pfv/pfv_effect.hpp"
+#include "pfv/pore_network_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace gouge::pfv {
+namespace {
+
+MeshFrame frame_of(const Scene& s) {
+  MeshFrame f;
+  f.position = s.particles.position;
+  f.radius = s.particles.radius;
+  f.cell_size = s.cell.size;
+  f.plate_y = {s.plates[kBottom].position.y(), s.plates[kTop].position.y()};
+  return f;
+}
+
+// A uniform pressure p (both plates imposed at p, the flow settled) pushes on
+// every closed sphere surface equally from all sides: the net force on each
+// sphere vanishes to round-off relative to p pi r^2 (1e-9 leaves room for the
+// solver's relative residual, ~1e-12 here), and each plate receives p Lx Lz.
+TEST(FluidForces, UniformPressureGivesNoNetForce) {
+  Scene s = testing::random_packing({});
+  s.clock.dt = 1.0;
+  FluidParams fp;
+  PfvEffect fluid(fp, s);
+  const double p = 1e6;
+  fluid.set_plate_pressure(kBottom, p);
+  fluid.set_plate_pressure(kTop, p);
+  fluid.before_forces(s);
+  for (int step = 1; step <= 5; ++step) {
+    s.clock.step = step;
+    fluid.before_forces(s);
+  }
+  ASSERT_NEAR(fluid.pressure_stats().min / p, 1.0, 1e-12);
+  const auto f = fluid.particle_forces();
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const double r = s.particles.radius[i];
+    EXPECT_LT(f[i].norm(), 1e-9 * p * std::numbers::pi * r * r) << "sphere " << i;
+  }
+  const double area = s.cell.area();
+  EXPECT_NEAR(fluid.plate_forces()[kBottom].y() / (-p * area), 1.0, 1e-9);
+  EXPECT_NEAR(fluid.plate_forces()[kTop].y() / (p * area), 1.0, 1e-9);
+}
+
+struct GradientForces {
+  Vec3 pressure_part = Vec3::Zero();
+  Vec3 total = Vec3::Zero();
+  double solid_volume = 0;
+  double layer = 0;
+};
+
+/// Forces of the linear field P = G . x sampled at the power centres (with the
+/// periodic jump across the faces for the periodic components of G).
+GradientForces forces_of_gradient(const Vec3& g) {
+  testing::RandomPackingSpec spec;
+  spec.count = 600;
+  const Scene s = testing::random_packing(spec);
+  const PoreNetwork net = build_pore_network(frame_of(s), {});
+  std::vector<double> p(net.cell_count()), drop(net.throat_count());
+  for (std::size_t c = 0; c < p.size(); ++c)
+    p[c] = g.dot(net.centre[c]);
+  throat_pressure_drops(net, p, g, drop);
+  const std::size_t n = s.particles.size();
+  std::vector<Vec3> f(n), fp(n), fv(n);
+  particle_fluid_forces(net, drop, f, fp, fv);
+  GradientForces out;
+  for (std::size_t i = 0; i < n; ++i) {
+    out.pressure_part += fp[i];
+    out.total += f[i];
+    const double r = s.particles.radius[i];
+    out.solid_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  out.layer = layer_volume(net.frame);
+  return out;
+}
+
+// A uniform gradient G. The total fluid force on the spheres is -V_total G:
+// in steady Darcy flow the fluid's momentum balance hands the whole pressure
+// drop to the solid (the Archimedes part -V_solid G plus the drag -V_fluid G).
+// The scheme gives it exactly (power centres are dual to the facets) up to the
+// floors of the fluid areas: 1% is asked.
+//
+// The pressure part alone (the sphere sections of SI eq. 9 / Chareyre 2012)
+// is not the Archimedes force -V_solid G: it samples the pressure at the pore
+// centres, a pore radius beyond the sphere surfaces, and comes out ~1.3 times
+// larger on random packings, the drag correspondingly smaller; only the sum is
+// a law. It must lie between -V_solid G and the total, and along G.
+void expect_gradient_laws(const GradientForces& r, const Vec3& g, int axis) {
+  const double archimedes = -r.solid_volume * g[axis], whole = -r.layer * g[axis];
+  std::printf("axis %d: pressure part %.4g (-V_s G = %.4g), total %.4g (-V G = %.4g)\n", axis,
+              r.pressure_part[axis], archimedes, r.total[axis], whole);
+  EXPECT_NEAR(r.total[axis] / whole, 1.0, 0.01);
+  EXPECT_GT(r.pressure_part[axis] / archimedes, 1.0);
+  EXPECT_LT(r.pressure_part[axis] / whole, 1.0);
+  for (int k = 0; k < 3; ++k)
+    if (k != axis) EXPECT_LT(std::abs(r.total[k]), 0.01 * std::abs(whole));
+}
+
+TEST(FluidForces, UniformGradientAlongTheShearDirection) {
+  const Vec3 g(-1e8, 0, 0); // Pa/m
+  expect_gradient_laws(forces_of_gradient(g), g, 0);
+}
+
+// Across the layer the plates close the domain: the prisms' power centres lie
+// on the plate planes, so the spheres receive (P_bottom - P_top) Lx Lz, which
+// is again -V_total G.
+TEST(FluidForces, UniformGradientAcrossTheLayer) {
+  const Vec3 g(0, 1e8, 0); // Pa/m, pressure rising upwards
+  expect_gradient_laws(forces_of_gradient(g), g, 1);
+}
+
+} // namespace
+} // namespace gouge::pfv

@@ -1,0 +1,98 @@
+// The pore partition and its geometry on a dense random packing and a lattice.
+#include "packings.hpp"
+#include "pfv/pore_geometry.hpp"
+#include "pfv/pore_network_builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace gouge::pfv {
+namespace {
+
+MeshFrame frame_of(const Scene& s) {
+  MeshFrame f;
+  f.position = s.particles.position;
+  f.radius = s.particles.radius;
+  f.cell_size = s.cell.size;
+  f.plate_y = {s.plates[kBottom].position.y(), s.plates[kTop].position.y()};
+  return f;
+}
+
+// Each periodic family of cells is kept once, and the tetrahedra plus the
+// prisms above the plates partition the layer: their volumes add up to
+// gap * Lx * Lz up to round-off (1e-10 relative, far above 1e-16 per cell).
+TEST(PoreNetwork, RealCellsTileThePeriodicLayer) {
+  const Scene s = testing::random_packing({});
+  const PoreNetwork net = build_pore_network(frame_of(s), {});
+  double sum = 0;
+  for (double v : net.region_volume)
+    sum += v;
+  EXPECT_NEAR(sum / layer_volume(net.frame), 1.0, 1e-10);
+  EXPECT_GT(net.cell_count(), 5 * s.particles.size());
+  EXPECT_EQ(net.topology.unmatched_facets, 0u);
+  // Every facet of every cell is a throat, each throat seen from both of its cells.
+  std::vector<int> seen(net.throat_count(), 0);
+  for (const auto& ct : net.cell_throat)
+    for (std::int32_t e : ct) {
+      ASSERT_GE(e, 0);
+      seen[e / 2] += 1 << (e & 1);
+    }
+  for (int v : seen)
+    EXPECT_EQ(v, 3);
+}
+
+// The sphere sectors r^3 Omega / 3 of all cells add up to the volume of the
+// spheres: the solid angles around each sphere close to 4 pi (prism corners
+// included). Sphere overlaps and the fluid-volume floor make the sum differ
+// from sum 4/3 pi r^3 by less than 1% in this relaxed packing.
+TEST(PoreNetwork, SolidSectorsAddUpToTheSpheres) {
+  const Scene s = testing::random_packing({});
+  const PoreNetwork net = build_pore_network(frame_of(s), {});
+  double sectors = 0, spheres = 0;
+  for (std::size_t c = 0; c < net.cell_count(); ++c)
+    sectors += net.region_volume[c] - net.fluid_volume[c];
+  for (double r : s.particles.radius)
+    spheres += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  EXPECT_NEAR(sectors / spheres, 1.0, 0.01);
+}
+
+// The power centres of two cells sharing a facet lie on the facet's normal
+// line, in the order of the normal (a regular triangulation's dual edge is
+// orthogonal to the facet and consistently oriented), so conductances are
+// finite and non-negative.
+TEST(PoreNetwork, ThroatsJoinPowerCentresAlongTheirNormal) {
+  const Scene s = testing::random_packing({});
+  const PoreNetwork net = build_pore_network(frame_of(s), {});
+  for (std::size_t t = 0; t < net.throat_count(); ++t) {
+    const auto [a, b] = net.throat_cells[t];
+    if (net.throat_area[t] == 0) continue;
+    const Vec3 d = net.centre[b] + net.frame.shift(net.throat_shift[t][0], net.throat_shift[t][1]) -
+                   net.centre[a];
+    const double scale = 2 * s.particles.radius[0];
+    EXPECT_GE(d.dot(net.throat_normal[t]), -1e-9 * scale) << "throat " << t;
+    EXPECT_LE((d - d.dot(net.throat_normal[t]) * net.throat_normal[t]).norm(), 1e-6 * scale);
+    EXPECT_GE(net.conductance[t], 0.0);
+    EXPECT_TRUE(std::isfinite(net.conductance[t]));
+  }
+}
+
+// A cubic lattice: all eight corners of each lattice cube are cospherical, so
+// CGAL resolves the degeneracy symbolically; the network must still tile the
+// layer and give finite conductances.
+TEST(PoreNetwork, CubicLatticeIsTriangulatedConsistently) {
+  const Scene s = testing::cubic_lattice(5, 4, 5, 0.5e-4, 1e-4);
+  const PoreNetwork net = build_pore_network(frame_of(s), {});
+  double sum = 0;
+  for (double v : net.region_volume)
+    sum += v;
+  EXPECT_NEAR(sum / layer_volume(net.frame), 1.0, 1e-10);
+  for (double k : net.conductance) {
+    EXPECT_TRUE(std::isfinite(k));
+    EXPECT_GE(k, 0.0);
+  }
+}
+
+} // namespace
+} // namespace gouge::pfv
