@@ -1,5 +1,6 @@
 #include "pfv/fluid_forces.hpp"
 
+#include "core/parallel.hpp"
 #include "pfv/pore_geometry.hpp"
 #include "pfv/pressure_solver.hpp"
 
@@ -8,7 +9,7 @@ namespace gouge::pfv {
 void throat_pressure_drops(const PoreNetwork& net, std::span<const double> pressure,
                            const Vec3& gradient, std::span<double> drop) {
   const auto nt = static_cast<std::int64_t>(net.throat_count());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nt >= min_parallel_items())
   for (std::int64_t t = 0; t < nt; ++t) {
     const auto& c = net.throat_cells[t];
     drop[t] = pressure[c[0]] - pressure[c[1]] - throat_pressure_jump(net, t, gradient);
@@ -20,7 +21,7 @@ void particle_fluid_forces(const PoreNetwork& net, std::span<const double> drop,
                            std::span<Vec3> drag_part) {
   const auto np = static_cast<std::int64_t>(net.particle_slot_offset.size()) - 1;
   const bool parts = !pressure_part.empty() && !drag_part.empty();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= min_parallel_items())
   for (std::int64_t p = 0; p < np; ++p) {
     Vec3 fp = Vec3::Zero(), fd = Vec3::Zero();
     for (std::int32_t q = net.particle_slot_offset[p]; q < net.particle_slot_offset[p + 1]; ++q) {

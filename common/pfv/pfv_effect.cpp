@@ -1,6 +1,7 @@
 #include "pfv/pfv_effect.hpp"
 
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 #include "pfv/fluid_forces.hpp"
 #include "pfv/periodic_triangulation.hpp"
 #include "pfv/pore_geometry.hpp"
@@ -83,7 +84,7 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
   const auto nc = static_cast<std::int64_t>(net.cell_count());
   fluid.resize(nc);
   if (region) region->resize(nc);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c) {
     const auto& cell = net.topology.cells[c];
     fluid[c] = cell_volume(frame, cell, min_fluid_fraction).fluid;
@@ -242,7 +243,7 @@ void PfvEffect::before_forces(Scene& scene) {
       mean += v;
     mean /= std::max<std::int64_t>(1, nc);
     const double tol = params_.remesh_strain_tolerance;
-#pragma omp parallel for schedule(static) reduction(|| : deformed)
+#pragma omp parallel for schedule(static) if (nc >= min_parallel_items()) reduction(|| : deformed)
     for (std::int64_t c = 0; c < nc; ++c) {
       const double v0 = network_.region_volume[c];
       const bool tet = network_.plate_mask[c] == 0;
@@ -255,7 +256,7 @@ void PfvEffect::before_forces(Scene& scene) {
     // displacement, which is only right below half a period: remesh well before.
     const double limit = 0.25 * std::min(scene.cell.size.x(), scene.cell.size.z());
     const auto np = static_cast<std::int64_t>(now.position.size());
-#pragma omp parallel for schedule(static) reduction(|| : deformed)
+#pragma omp parallel for schedule(static) if (np >= min_parallel_items()) reduction(|| : deformed)
     for (std::int64_t p = 0; p < np; ++p)
       if ((now.position[p] - network_.frame.position[p]).norm() > limit) deformed = true;
   }
@@ -306,7 +307,7 @@ void PfvEffect::update_forces() {
 void PfvEffect::add_forces(Scene& scene) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto n = static_cast<std::int64_t>(scene.particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::int64_t p = 0; p < n; ++p)
     scene.particles.force[p] += force_[p];
   for (int k = 0; k < 2; ++k)

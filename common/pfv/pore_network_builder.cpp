@@ -1,6 +1,7 @@
 #include "pfv/pore_network_builder.hpp"
 
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 #include "pfv/periodic_triangulation.hpp"
 #include "pfv/pore_geometry.hpp"
 
@@ -71,7 +72,7 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
   net.region_volume.assign(nc, 0);
   net.fluid_volume.assign(nc, 0);
   net.plate_area.assign(nc, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c) {
     std::uint8_t mask = 0;
     for (const MeshVertex& v : cells[c])
@@ -100,7 +101,7 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
     for (int j = 0; j < 4; ++j)
       if (net.cell_throat[c][j] >= 0 && (net.cell_throat[c][j] & 1) == 0)
         facet_of[net.cell_throat[c][j] / 2] = static_cast<std::int8_t>(j);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nt >= min_parallel_items())
   for (std::int64_t t = 0; t < nt; ++t) {
     const auto [a, b] = net.throat_cells[t];
     const auto [sx, sz] = net.throat_shift[t];

@@ -1,6 +1,7 @@
 #include "pfv/pressure_solver.hpp"
 
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -112,7 +113,7 @@ void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_p
   if (!prepared()) throw NumericalError("pfv: pressure solve before the system was prepared");
   const auto nc = static_cast<std::int64_t>(net.cell_count());
   rhs_.assign(static_cast<std::size_t>(factor_.size()), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c) {
     if (row_[c] < 0) continue;
     double b = storage_[c] * old_pressure[c] - volume_rate[c];
@@ -132,7 +133,7 @@ void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_p
     rhs_[row_[c]] = b;
   }
   factor_.solve(rhs_.data(), rhs_.data());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c)
     pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_value(net, c, bc);
 }
