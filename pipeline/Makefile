@@ -25,7 +25,7 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
 BENCH_PACKAGES := yade
 
 .PHONY: all deps bench-deps build test generate compact shear inject post clean-run FORCE
-all: compact
+all: shear
 
 deps:
 	@missing=""; for p in $(PACKAGES); do \
@@ -41,7 +41,7 @@ bench-deps:
 	@$(MAKE) --no-print-directory deps PACKAGES="$(BENCH_PACKAGES)"
 
 build: deps
-	@cmake -S $(ROOT) -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).cmake.log 2>&1 || { cat $(BUILD).cmake.log; exit 1; }
+	@mkdir -p $(BUILD) && cmake -S $(ROOT) -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/configure.log 2>&1 || { cat $(BUILD)/configure.log; exit 1; }
 	@cmake --build $(BUILD) -j$$(nproc)
 
 test: build
@@ -53,25 +53,30 @@ comma := ,
 space := $(empty) $(empty)
 SECTIONS_generate := sample
 SECTIONS_compact  := sample material time plate_servo output compact post
+SECTIONS_shear    := material time plate_servo output compact shear post
 STAMP = $(RUN)/.sections-$(1)
 define section_stamp
 $(RUN)/.sections-$(1): FORCE | build $(RUN)
 	@$(BIN)/gouge-config $(FLAGS) --sections $(subst $(space),$(comma),$(strip $(SECTIONS_$(1)))) > $$@.new
 	@cmp -s $$@.new $$@ && rm $$@.new || mv $$@.new $$@
 endef
-$(foreach s,generate compact,$(eval $(call section_stamp,$(s))))
+$(foreach s,generate compact shear,$(eval $(call section_stamp,$(s))))
 
 $(RUN):
 	@mkdir -p $@
 
 generate: $(RUN)/generate.h5
 compact: $(RUN)/compact.h5
+shear: $(RUN)/shear.h5
 
 $(RUN)/generate.h5: $(call STAMP,generate) $(BIN)/gouge-generate
 	$(BIN)/gouge-generate $(FLAGS) --out $@
 
 $(RUN)/compact.h5: $(RUN)/generate.h5 $(call STAMP,compact) $(BIN)/gouge-compact
 	$(BIN)/gouge-compact $(FLAGS) --in $< --out $@
+
+$(RUN)/shear.h5: $(RUN)/compact.h5 $(call STAMP,shear) $(BIN)/gouge-shear
+	$(BIN)/gouge-shear $(FLAGS) --in $< --out $@
 
 $(BIN)/%: | build ;
 

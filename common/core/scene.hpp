@@ -46,6 +46,13 @@ struct PeriodicCell {
     d.z() -= size.z() * std::nearbyint(d.z() / size.z());
     return d;
   }
+  /// The same with precomputed 1 / size (hot loops: a multiply instead of a divide).
+  Vec3 shortest(Vec3 d, const Vec3& inverse) const {
+    d.x() -= size.x() * std::nearbyint(d.x() * inverse.x());
+    d.z() -= size.z() * std::nearbyint(d.z() * inverse.z());
+    return d;
+  }
+  Vec3 inverse_size() const { return size.cwiseInverse(); }
   /// Position brought into [0, L) along x and z.
   Vec3 wrap(Vec3 p) const {
     p.x() -= size.x() * std::floor(p.x() / size.x());

@@ -2,6 +2,7 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 
 namespace gouge {
@@ -24,8 +25,16 @@ void ContactEffect::set_friction_angle(double rad) {
   tan_phi_ = params_.law.tan_friction();
 }
 
+namespace {
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+} // namespace
+
 void ContactEffect::before_forces(Scene& scene) {
+  const double t0 = now();
   if (search_.needs_rebuild(scene) || scene.contacts.size() != pairs_.size()) rebuild(scene);
+  timings_.neighbour_search += now() - t0;
 }
 
 void ContactEffect::rebuild(Scene& scene) {
@@ -70,12 +79,14 @@ void ContactEffect::rebuild(Scene& scene) {
 }
 
 void ContactEffect::add_forces(Scene& scene) {
+  const double t0 = now();
   auto& P = scene.particles;
   auto& contacts = scene.contacts;
   const double E = params_.law.contact_modulus;
   const double ratio = params_.law.stiffness_ratio;
   const double dt = scene.clock.dt;
   const double tan_phi = tan_phi_;
+  const Vec3 inverse_size = scene.cell.inverse_size();
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(contacts.size());
 
 #pragma omp parallel for schedule(static) if (m >= min_parallel_items())
@@ -89,12 +100,14 @@ void ContactEffect::add_forces(Scene& scene) {
     if (c.j >= 0) {
       const int j = c.j;
       const double rj = P.radius[j];
-      const Vec3 d = scene.cell.shortest(P.position[j] - P.position[i]);
+      const Vec3 d = scene.cell.shortest(P.position[j] - P.position[i], inverse_size);
       const double dist2 = d.squaredNorm();
       const double reach = ri + rj;
       if (dist2 >= reach * reach) {
-        c = Contact{c.i, c.j};
-        r = ContactResult{};
+        if (c.touching) { // contact lost: no force, no history (results of new pairs start at 0)
+          c = Contact{c.i, c.j};
+          r = ContactResult{};
+        }
         continue;
       }
       const double dist = std::sqrt(dist2);
@@ -111,8 +124,10 @@ void ContactEffect::add_forces(Scene& scene) {
       const double face = scene.plates[plate].position.y();
       const double gap = plate == kBottom ? P.position[i].y() - face : face - P.position[i].y();
       if (gap >= ri) {
-        c = Contact{c.i, c.j};
-        r = ContactResult{};
+        if (c.touching) {
+          c = Contact{c.i, c.j};
+          r = ContactResult{};
+        }
         continue;
       }
       kin.overlap = ri - gap;
@@ -130,13 +145,15 @@ void ContactEffect::add_forces(Scene& scene) {
     r.arm_j = aj;
   }
 
+  const double t1 = now();
+  timings_.contact_law += t1 - t0;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
 #pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t p = 0; p < n; ++p) {
+    // Pairs that do not touch hold zero results, so they add nothing and need no test.
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t e = gather_offsets_[p]; e < gather_offsets_[p + 1]; ++e) {
       const std::int32_t k = gather_entries_[e] >> 1;
-      if (!contacts[k].touching) continue;
       const ContactResult& r = results_[k];
       if (gather_entries_[e] & 1) {
         f += r.force;
@@ -150,9 +167,9 @@ void ContactEffect::add_forces(Scene& scene) {
     P.torque[p] += t;
   }
   for (std::int32_t k : plate_contacts_) {
-    if (!contacts[k].touching) continue;
     scene.plates[contacts[k].j == kBottomPlateIndex ? kBottom : kTop].force += results_[k].force;
   }
+  timings_.gather += now() - t1;
 }
 
 } // namespace gouge

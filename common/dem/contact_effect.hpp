@@ -16,6 +16,13 @@ struct ContactEffectParams {
   double skin_factor = 0.3; ///< Verlet skin as a fraction of the smallest radius
 };
 
+/// Wall time spent in each part of the effect (s), for benchmarks.
+struct ContactTimings {
+  double neighbour_search = 0; ///< checks and rebuilds of the Verlet list
+  double contact_law = 0;      ///< the law on every candidate pair
+  double gather = 0;           ///< sums per particle and per plate
+};
+
 class ContactEffect final : public Effect {
 public:
   ContactEffect(const ContactEffectParams& params, const Scene& scene);
@@ -28,6 +35,8 @@ public:
   double tan_friction() const { return tan_phi_; }
   void set_friction_angle(double rad);
   std::int64_t neighbour_builds() const { return search_.builds(); }
+  const ContactTimings& timings() const { return timings_; }
+  void reset_timings() { timings_ = {}; }
 
 private:
   void rebuild(Scene& scene);
@@ -40,6 +49,7 @@ private:
   /// Per particle, the contacts it takes part in, in contact order: (index << 1) | (is j).
   std::vector<std::int32_t> gather_offsets_, gather_entries_;
   std::vector<std::int32_t> plate_contacts_;
+  ContactTimings timings_;
 };
 
 } // namespace gouge

@@ -5,6 +5,21 @@
 
 namespace gouge {
 
+namespace {
+/// Quaternion of the rotation vector `turn` (|turn|² = angle2). Steps turn by < 1e-3 rad,
+/// where the Taylor series of cos(a/2) and sin(a/2)/a to a⁴ are exact in double precision
+/// (next terms ~a⁶/46080 < 1e-22); larger turns take the trigonometric path.
+Quat small_rotation(const Vec3& turn, double angle2) {
+  if (angle2 < 1e-6) {
+    const double w = 1 - angle2 / 8 + angle2 * angle2 / 384;
+    const double s = 0.5 - angle2 / 48 + angle2 * angle2 / 3840;
+    return Quat(w, s * turn.x(), s * turn.y(), s * turn.z());
+  }
+  const double angle = std::sqrt(angle2);
+  return Quat(Eigen::AngleAxisd(angle, turn / angle));
+}
+} // namespace
+
 void integrate_leapfrog(Scene& scene) {
   auto& P = scene.particles;
   const double dt = scene.clock.dt;
@@ -25,9 +40,9 @@ void integrate_leapfrog(Scene& scene) {
     w += (dt / P.inertia[p]) * P.torque[p];
     const Vec3 turn = dt * w;
     P.rotation[p] += turn;
-    const double angle = turn.norm();
-    if (angle > 0) {
-      P.orientation[p] = (Quat(Eigen::AngleAxisd(angle, turn / angle)) * P.orientation[p]);
+    const double angle2 = turn.squaredNorm();
+    if (angle2 > 0) {
+      P.orientation[p] = (small_rotation(turn, angle2) * P.orientation[p]);
       P.orientation[p].normalize();
     }
   }

@@ -44,21 +44,23 @@ struct ContactResult {
 /// spin about the normal), keeping its magnitude: a rigid rotation of the pair leaves |F_t|
 /// unchanged (objectivity). First-order rotation as in YADE's ScGeom::rotate, then
 /// projection onto the new tangent plane and restoration of the norm.
-inline Vec3 rotate_shear_force(const Vec3& shear, const Vec3& old_normal, const Vec3& normal,
-                               const Vec3& spin_sum, double dt) {
-  const double magnitude = shear.norm();
-  if (magnitude == 0) return Vec3::Zero();
+[[gnu::always_inline]] inline Vec3 rotate_shear_force(const Vec3& shear, const Vec3& old_normal,
+                                                      const Vec3& normal, const Vec3& spin_sum,
+                                                      double dt) {
+  const double before2 = shear.squaredNorm();
+  if (before2 == 0) return Vec3::Zero();
   Vec3 s = shear - shear.cross(old_normal.cross(normal));
   s -= s.cross((0.5 * dt * normal.dot(spin_sum)) * normal);
   s -= s.dot(normal) * normal;
-  const double n = s.norm();
-  return n > 0 ? Vec3(s * (magnitude / n)) : Vec3::Zero();
+  const double after2 = s.squaredNorm();
+  return after2 > 0 ? Vec3(s * std::sqrt(before2 / after2)) : Vec3::Zero();
 }
 
 /// Updates the contact's stored state (normal, normal_force, shear_force, touching) and
 /// returns the forces. k_n is the pair's normal stiffness; tan_phi the friction.
-inline ContactResult update_contact(Contact& c, const ContactKinematics& k, double k_n,
-                                    double stiffness_ratio, double tan_phi, double dt) {
+[[gnu::always_inline]] inline ContactResult update_contact(Contact& c, const ContactKinematics& k,
+                                                           double k_n, double stiffness_ratio,
+                                                           double tan_phi, double dt) {
   Vec3 shear = c.touching ? rotate_shear_force(c.shear_force, c.normal, k.normal, k.spin_sum, dt)
                           : Vec3::Zero();
   const Vec3 vt = k.relative_velocity - k.relative_velocity.dot(k.normal) * k.normal;

@@ -67,7 +67,8 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
       }
       if (s.checkpoint_every > 0 && k % s.checkpoint_every == 0)
         write_state(resume_path(s.out), "resumable");
-      progress.update(k, scene.clock.time, hooks.status ? hooks.status(scene) : "");
+      progress.update(k, scene.clock.time,
+                      hooks.status && progress.due() ? hooks.status(scene) : "");
     }
   } catch (const NumericalError& e) {
     try {

@@ -16,10 +16,10 @@ inline constexpr int kSchemaVersion = 1;
 
 struct CheckpointInfo {
   int schema_version = kSchemaVersion;
-  std::string stage;         ///< "generate", "compact", "shear", "inject", ...
-  std::int64_t step = 0;     ///< copied from Scene::clock on write
-  double time = 0;           ///< s, copied from Scene::clock on write
-  std::string config_toml;   ///< the config file verbatim
+  std::string stage;       ///< "generate", "compact", "shear", "inject", ...
+  std::int64_t step = 0;   ///< copied from Scene::clock on write
+  double time = 0;         ///< s, copied from Scene::clock on write
+  std::string config_toml; ///< the config file verbatim
   std::string config_sha256;
   std::string code_version = GOUGE_CODE_VERSION;
   /// Further numeric root attributes: tau_ss, mu_ss, porosity_ss, critical_pressure, dt, ...

@@ -59,6 +59,10 @@ double Progress::elapsed() const {
   return seconds(Clock::now() - start_);
 }
 
+bool Progress::due() const {
+  return !quiet_ && seconds(Clock::now() - last_) >= interval_;
+}
+
 void Progress::update(std::int64_t step, double sim_time, const std::string& extra) {
   // The rate counts the steps after the first update over the wall time since construction.
   if (first_step_ < 0) first_step_ = step;

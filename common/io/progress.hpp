@@ -16,6 +16,8 @@ public:
   /// Final line with the mean rate.
   void finish(std::int64_t step, double sim_time, const std::string& extra = "");
   double elapsed() const;
+  /// True when the next update() will print (so callers build `extra` only then).
+  bool due() const;
 
 private:
   std::string label_;

@@ -5,7 +5,7 @@
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
 #include "dem/time_step.hpp"
-#include "effects/registry.hpp"
+#include "effects/stage_context.hpp"
 #include "effects/stage_loop.hpp"
 #include "io/stage_io.hpp"
 
@@ -30,11 +30,8 @@ int main(int argc, char** argv) {
     Scene& scene = in.scene;
     scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
                                       cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
-    EffectContext ctx{cfg, scene};
-    ctx.friction_angle_rad = cp.friction_angle_rad;
-    ctx.damping = cp.damping;
-    ctx.normal_stress = cp.normal_stress;
-    Simulation sim(scene, build_effects(cp.effects, ctx, "[compact] effects"));
+    Simulation sim(scene, build_effects(cp.effects, stage_context(cfg, scene, "compact"),
+                                        "[compact] effects"));
     const double tan_phi = std::tan(cp.friction_angle_rad);
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;

@@ -57,6 +57,7 @@ TEST(Compact, RestartIsBitIdenticalAndThreadIndependent) {
   const std::string steps = " --set compact.max_steps=";
   // Every loop parallel whatever its size, so 2 threads really split this small scene.
   setenv("GOUGE_MIN_PARALLEL_ITEMS", "1", 1);
+  setenv("OMP_WAIT_POLICY", "passive", 1); // tests run side by side: do not spin
   for (int threads : {1, 2}) {
     const std::string t = " --threads " + std::to_string(threads);
     const auto whole = compact(dir, gen, "whole" + std::to_string(threads) + ".h5",
@@ -70,6 +71,7 @@ TEST(Compact, RestartIsBitIdenticalAndThreadIndependent) {
     expect_same_state(read_checkpoint(whole, &i1, {}), read_checkpoint(rest, &i2, {}));
   }
   unsetenv("GOUGE_MIN_PARALLEL_ITEMS");
+  unsetenv("OMP_WAIT_POLICY");
   CheckpointInfo i1, i2;
   SCOPED_TRACE("1 thread vs 2 threads");
   expect_same_state(read_checkpoint((dir / "whole1.h5").string(), &i1, {}),

@@ -1,0 +1,177 @@
+// gouge-shear: drained shear of the compacted layer to steady state. The particles
+// touching a plate when shear starts are glued to it; the top plate moves along x at
+// [shear] velocity while the vertical servo holds [compact] normal_stress. Stops at
+// steady state (dem/steady_state.hpp, on the time series) or at max_strain.
+#include "dem/contact_effect.hpp"
+#include "dem/observables.hpp"
+#include "dem/plate_glue.hpp"
+#include "dem/steady_state.hpp"
+#include "dem/time_step.hpp"
+#include "effects/stage_context.hpp"
+#include "effects/stage_loop.hpp"
+#include "io/stage_io.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+using namespace gouge;
+
+int main(int argc, char** argv) {
+  StageSpec spec{"gouge-shear",
+                 "Drained shear of a compacted layer to steady state",
+                 true,
+                 true,
+                 true,
+                 true,
+                 {}};
+  return run_stage(argc, argv, spec, [](const StageOptions& o) {
+    StageInput in = open_stage(o, {"compact", "shear"}, "shear");
+    const SceneConfig& cfg = in.config;
+    const ShearParams& sp = cfg.shear;
+    Scene& scene = in.scene;
+    scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
+                                      cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
+    // Where shear started (slip and thickness), kept for resumed and continued runs.
+    auto& start = scene.state["shear"];
+    if (start["start"].real.size() != 2) {
+      const auto glued = glue_to_plates(scene, sp.glue_distance);
+      if (!o.quiet)
+        std::fprintf(stderr, "[shear] glued %lld particles to the bottom plate, %lld to the top\n",
+                     static_cast<long long>(glued[kBottom]), static_cast<long long>(glued[kTop]));
+      start["start"].real = {scene.plates[kTop].position.x(), scene.gap()};
+    }
+    const double slip0 = start["start"].real[0], gap0 = start["start"].real[1];
+
+    Simulation sim(
+        scene, build_effects(sp.effects, stage_context(cfg, scene, "shear"), "[shear] effects"));
+    const double tan_phi = std::tan(cfg.material.friction_angle_rad);
+    const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
+                                                              : 3 * cfg.sample.diameter_max;
+
+    TimeSeries series({{"step", "1"},
+                       {"time", "s"},
+                       {"shear_strain", "1"},
+                       {"shear_stress", "Pa"},
+                       {"normal_stress", "Pa"},
+                       {"friction", "1"},
+                       {"porosity_gap", "1"},
+                       {"porosity_band", "1"},
+                       {"thickness", "m"},
+                       {"top_plate_x", "m"},
+                       {"top_plate_y", "m"},
+                       {"top_plate_velocity_x", "m/s"},
+                       {"top_plate_velocity_y", "m/s"},
+                       {"contacts", "1"},
+                       {"sliding_contacts", "1"},
+                       {"kinetic_energy", "J"},
+                       {"unbalanced_force", "1"}});
+    if (o.resume) series.restore(scene);
+    auto strain_of = [&](const Scene& s) { return (s.plates[kTop].position.x() - slip0) / gap0; };
+    auto row = [&](const Scene& s) {
+      const Observables ob = measure(s, tan_phi, band);
+      return std::vector<double>{double(s.clock.step),
+                                 s.clock.time,
+                                 strain_of(s),
+                                 ob.shear_stress,
+                                 ob.normal_stress,
+                                 ob.normal_stress > 0 ? ob.shear_stress / ob.normal_stress : 0,
+                                 ob.porosity_gap,
+                                 ob.porosity_band,
+                                 ob.gap,
+                                 s.plates[kTop].position.x(),
+                                 s.plates[kTop].position.y(),
+                                 s.plates[kTop].velocity.x(),
+                                 s.plates[kTop].velocity.y(),
+                                 double(ob.contacts + ob.plate_contacts),
+                                 double(ob.sliding),
+                                 ob.kinetic_energy,
+                                 ob.unbalanced_force};
+    };
+    const SteadyStateParams ssp{sp.min_strain,
+                                sp.steady_window,
+                                sp.steady_trend_tolerance,
+                                sp.steady_porosity_trend_tolerance,
+                                sp.steady_band,
+                                10};
+    SteadyStateResult steady;
+    auto column = [&](const char* name) {
+      std::vector<double> v(series.rows());
+      for (std::size_t r = 0; r < v.size(); ++r)
+        v[r] = series.at(r, name);
+      return v;
+    };
+    std::size_t tested_rows = 0;
+    auto done = [&](const Scene& s) {
+      if (strain_of(s) >= sp.max_strain) return true;
+      if (series.rows() == tested_rows) return false;
+      tested_rows = series.rows();
+      steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
+                                 column("shear_stress"), ssp);
+      return steady.steady;
+    };
+    auto status = [&](const Scene& s) {
+      const Observables ob = measure(s, tan_phi, band);
+      char b[200];
+      std::snprintf(b, sizeof b, "strain=%.4f mu=%.4f n=%.4f sigma_n=%.4g Pa", strain_of(s),
+                    ob.normal_stress > 0 ? ob.shear_stress / ob.normal_stress : 0, ob.porosity_gap,
+                    ob.normal_stress);
+      return std::string(b);
+    };
+    StageLoopSettings ls;
+    ls.stage = "shear";
+    ls.out = o.out;
+    ls.max_steps = sp.max_steps;
+    ls.csv_interval = cfg.output.csv_interval;
+    ls.check_interval = cfg.output.csv_interval;
+    ls.checkpoint_every = sp.checkpoint_every;
+    ls.quiet = o.quiet;
+    ls.resuming = o.resume;
+    ls.progress_interval = cfg.output.progress_interval;
+    CheckpointInfo info = output_info(cfg, "shear");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t step0 = scene.clock.step;
+    const StageOutcome outcome = run_stage_loop(sim, series, ls, info, {row, done, status});
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::int64_t steps = scene.clock.step - step0;
+    // Window means; if the run stopped on a guard, the last window's means, flagged.
+    steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
+                               column("shear_stress"), ssp);
+    if (steady.samples == 0) {
+      SteadyStateParams any = ssp;
+      any.min_strain = 0;
+      any.min_samples = 1;
+      any.window = std::min(ssp.window, std::max(strain_of(scene), 1e-12));
+      steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
+                                 column("shear_stress"), any);
+    }
+    const Observables ob = measure(scene, tan_phi, band);
+    info.results["tau_ss"] = steady.shear_stress_mean;
+    info.results["mu_ss"] = steady.friction_mean;
+    info.results["porosity_ss"] = steady.porosity_mean;
+    info.results["mu_ss_std"] = steady.friction_std;
+    info.results["steady"] = steady.steady ? 1.0 : 0.0;
+    info.results["shear_strain"] = strain_of(scene);
+    info.results["normal_stress"] = ob.normal_stress;
+    info.results["dt"] = scene.clock.dt;
+    info.labels["porosity_ss_definition"] = "1 - V_solid / (gap * Lx * Lz), window mean";
+    series.save(scene);
+    series.write_csv(sibling_path(o.out, "", ".csv"));
+    write_checkpoint(o.out, scene, info);
+    std::remove(resume_path(o.out).c_str());
+    if (!steady.steady)
+      std::fprintf(stderr, "gouge-shear: warning: stopped by %s before a steady state\n",
+                   outcome == StageOutcome::MaxSteps ? "max_steps" : "max_strain");
+    if (!o.quiet)
+      std::fprintf(stderr,
+                   "[shear] %s at strain %.4f after %lld steps: mu_ss = %.4f (std %.4f), "
+                   "tau_ss = %.5g Pa, porosity_ss (gap) = %.4f, %.1f us/step "
+                   "(%.3g particle-steps/s) -> %s\n",
+                   steady.steady ? "steady state" : "stopped", strain_of(scene),
+                   static_cast<long long>(steps), steady.friction_mean, steady.friction_std,
+                   steady.shear_stress_mean, steady.porosity_mean, steps ? 1e6 * wall / steps : 0.0,
+                   wall > 0 ? steps * double(scene.particles.size()) / wall : 0.0, o.out.c_str());
+  });
+}

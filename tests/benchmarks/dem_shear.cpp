@@ -1,0 +1,81 @@
+// bench-dem_shear: DEM step rate of the drained-shear scene.
+//   bench-dem_shear CHECKPOINT.h5 [CONFIG.toml] [STEPS]
+// Loads a compacted (or sheared) checkpoint, sets up the shear stage exactly as
+// gouge-shear does (glue, 30° friction, plate drive, servo), and times STEPS steps
+// with 1 and 2 threads after a warm-up. Prints steps/s, particle-steps/s and the share
+// of time in neighbour search, contact law, gather, integration and the servos.
+#include "config/scene_config.hpp"
+#include "dem/contact_effect.hpp"
+#include "dem/plate_glue.hpp"
+#include "dem/time_step.hpp"
+#include "effects/simulation.hpp"
+#include "effects/stage_context.hpp"
+#include "io/checkpoint.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <omp.h>
+
+using namespace gouge;
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS]\n", argv[0]);
+    return 1;
+  }
+  try {
+    const std::string config =
+        argc > 2 ? argv[2] : std::string(GOUGE_SOURCE_DIR) + "/configs/paper.toml";
+    const int steps = argc > 3 ? std::atoi(argv[3]) : 3000;
+    const SceneConfig cfg = load_scene_config(config, {});
+    CheckpointInfo info;
+    Scene base = read_checkpoint(argv[1], &info, {"compact", "shear", "inject"});
+    base.clock.dt = choose_time_step(base.particles, cfg.material.contact_modulus,
+                                     cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
+    if (info.stage == "compact") glue_to_plates(base, cfg.shear.glue_distance);
+    std::printf("bench-dem_shear: %zu particles from %s (stage %s), dt = %.3e s, %d steps\n",
+                base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, steps);
+    double rate1 = 0;
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      Scene scene = base;
+      Simulation sim(scene, build_effects(cfg.shear.effects, stage_context(cfg, scene, "shear"),
+                                          "[shear] effects"));
+      for (int k = 0; k < 300; ++k)
+        sim.step(); // warm-up: lists built, caches filled
+      auto* contacts = sim.find<ContactEffect>();
+      contacts->reset_timings();
+      sim.reset_costs();
+      const std::int64_t builds0 = contacts->neighbour_builds();
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < steps; ++k)
+        sim.step();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double rate = steps / wall;
+      if (threads == 1) rate1 = rate;
+      std::int64_t touching = 0;
+      for (const auto& c : scene.contacts)
+        touching += c.touching;
+      std::printf("threads %d: %.1f us/step, %.0f steps/s, %.3g particle-steps/s%s\n", threads,
+                  1e6 * wall / steps, rate, rate * scene.particles.size(),
+                  threads == 2
+                      ? (" (speed-up " + std::to_string(rate / rate1).substr(0, 4) + ")").c_str()
+                      : "");
+      const auto& t = contacts->timings();
+      std::printf("  candidate pairs %zu, touching %lld, neighbour rebuilds %lld\n",
+                  scene.contacts.size(), static_cast<long long>(touching),
+                  static_cast<long long>(contacts->neighbour_builds() - builds0));
+      std::printf("  share: neighbour search %.1f%%, contact law %.1f%%, gather %.1f%%",
+                  100 * t.neighbour_search / wall, 100 * t.contact_law / wall,
+                  100 * t.gather / wall);
+      for (const auto& c : sim.costs())
+        if (c.name != "contacts")
+          std::printf(", %s %.1f%%", c.name.c_str(), 100 * c.seconds / wall);
+      std::printf("\n");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench-dem_shear: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,149 @@
+// gouge-shear on a tiny sample: glue, servo, a friction that rises and settles, and a
+// deterministic result across thread counts and resumes.
+#include "io/checkpoint.hpp"
+#include "io/time_series.hpp"
+#include "scene_compare.hpp"
+#include "stage_runner.hpp"
+
+#include <fstream>
+#include <gtest/gtest.h>
+
+using namespace gouge;
+using namespace gouge::testing;
+
+namespace {
+const std::string kConfig = source_path("configs/test_small.toml");
+
+/// generate + compact once per test binary, shared by the shear tests.
+std::string compacted() {
+  static std::string path = [] {
+    const auto dir = scratch_dir("shear-input");
+    const auto gen = (dir / "generate.h5").string(), out = (dir / "compact.h5").string();
+    EXPECT_EQ(run_program("generate", "--config " + kConfig + " --out " + gen, dir).exit_code, 0);
+    const RunResult r = run_program(
+        "compact", "--config " + kConfig + " --in " + gen + " --out " + out + " --quiet", dir);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return out;
+  }();
+  return path;
+}
+
+/// Reads a column of a CSV written by TimeSeries ("name [unit]" headers).
+std::vector<double> csv_column(const std::string& path, const std::string& name) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  int col = -1, k = 0;
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ','); ++k)
+    if (cell.rfind(name + " [", 0) == 0) col = k;
+  EXPECT_GE(col, 0) << name;
+  std::vector<double> v;
+  while (std::getline(in, line)) {
+    std::stringstream r(line);
+    std::string cell;
+    for (int c = 0; c <= col; ++c)
+      std::getline(r, cell, ',');
+    v.push_back(std::stod(cell));
+  }
+  return v;
+}
+} // namespace
+
+// The layer sheared at constant velocity under the servo: σ_n stays within 2% of 5 MPa
+// (after the first 0.02 of strain, where the start of shear jolts the servo; the test
+// shears 10x faster than the paper to stay short, so the proportional servo gets 10x the
+// gain to keep its lag, ~ dilation rate / gain, below 1%), and the friction rises from
+// its compacted value (peak > 0.3) and settles: the stage stops on its steady-state
+// detector (tested on synthetic series in tests/dem) before max_strain, with μ_ss in a
+// plausible range for 30° spheres (0.2-0.6) and the last quarter of the record within
+// 0.1 of it (a 300-sphere layer fluctuates with a std of ~0.04).
+TEST(Shear, FrictionRisesAndSettlesUnderServo) {
+  const auto dir = scratch_dir("shear-run");
+  const auto out = (dir / "shear.h5").string();
+  const RunResult r = run_program("shear",
+                                  "--config " + kConfig + " --in " + compacted() + " --out " + out +
+                                      " --quiet --set shear.velocity=0.2 --set plate_servo.gain=10",
+                                  dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto csv = (dir / "shear.csv").string();
+  const auto strain = csv_column(csv, "shear_strain"), mu = csv_column(csv, "friction"),
+             sn = csv_column(csv, "normal_stress");
+  ASSERT_GT(strain.size(), 30u);
+  int off_target = 0;
+  double worst = 0;
+  for (std::size_t k = 0; k < strain.size(); ++k)
+    if (strain[k] > 0.02) {
+      off_target += std::abs(sn[k] - 5e6) > 0.02 * 5e6;
+      worst = std::max(worst, std::abs(sn[k] / 5e6 - 1));
+    }
+  EXPECT_EQ(off_target, 0) << "rows with sigma_n off by more than 2%; worst " << worst;
+  EXPECT_LT(std::abs(mu.front()), 0.1); // compacted with 1° friction, at rest
+  const double peak = *std::max_element(mu.begin(), mu.end());
+  EXPECT_GT(peak, 0.3); // it rose
+  double last = 0;
+  const std::size_t quarter = mu.size() / 4;
+  for (std::size_t k = mu.size() - quarter; k < mu.size(); ++k)
+    last += mu[k] / quarter;
+  CheckpointInfo info;
+  read_checkpoint(out, &info, {"shear"});
+  EXPECT_EQ(info.results.at("steady"), 1.0); // stopped by the detector, not by max_strain
+  EXPECT_LT(info.results.at("shear_strain"), 0.6);
+  EXPECT_GT(info.results.at("mu_ss"), 0.2);
+  EXPECT_LT(info.results.at("mu_ss"), 0.6);
+  EXPECT_NEAR(last, info.results.at("mu_ss"), 0.1); // settled: the last quarter agrees
+  EXPECT_GT(info.results.at("tau_ss"), 0);
+  EXPECT_GT(info.results.at("porosity_ss"), 0.3);
+}
+
+// Glued particles keep their offsets to their plate: over the run, each moved exactly as
+// its plate did (to round-off of the path, 1e-12 m), and the free ones did not.
+TEST(Shear, GluedParticlesMoveWithTheirPlate) {
+  const auto dir = scratch_dir("shear-glue");
+  const auto out = (dir / "shear.h5").string();
+  ASSERT_EQ(run_program("shear",
+                        "--config " + kConfig + " --in " + compacted() + " --out " + out +
+                            " --quiet --set shear.max_steps=4000",
+                        dir)
+                .exit_code,
+            0);
+  CheckpointInfo i0, i1;
+  const Scene before = read_checkpoint(compacted(), &i0, {});
+  const Scene after = read_checkpoint(out, &i1, {});
+  const Vec3 top_move = after.plates[kTop].position - before.plates[kTop].position;
+  int glued_top = 0, glued_bottom = 0;
+  for (std::size_t p = 0; p < after.particles.size(); ++p) {
+    const Vec3 d = after.cell.shortest(after.particles.position[p] - before.particles.position[p]);
+    if (after.particles.group[p] == 2) {
+      ++glued_top;
+      EXPECT_NEAR((d - top_move).norm(), 0, 1e-12);
+    } else if (after.particles.group[p] == 1) {
+      ++glued_bottom;
+      EXPECT_NEAR(d.norm(), 0, 1e-15);
+    }
+  }
+  EXPECT_GT(glued_top, 10);
+  EXPECT_GT(glued_bottom, 10);
+  EXPECT_GT(top_move.x(), 0);
+}
+
+// Same input and config: identical checkpoints with 1 and 2 threads.
+TEST(Shear, DeterministicAcrossThreads) {
+  const auto dir = scratch_dir("shear-determinism");
+  setenv("GOUGE_MIN_PARALLEL_ITEMS", "1", 1);
+  setenv("OMP_WAIT_POLICY", "passive", 1); // tests run side by side: do not spin
+  const std::string base = "--config " + kConfig + " --in " + compacted() +
+                           " --quiet --set shear.max_steps=3000 --set shear.velocity=0.2";
+  for (int t : {1, 2})
+    ASSERT_EQ(run_program("shear",
+                          base + " --threads " + std::to_string(t) + " --out " +
+                              (dir / ("t" + std::to_string(t) + ".h5")).string(),
+                          dir)
+                  .exit_code,
+              0);
+  unsetenv("GOUGE_MIN_PARALLEL_ITEMS");
+  unsetenv("OMP_WAIT_POLICY");
+  CheckpointInfo a, b;
+  expect_same_state(read_checkpoint((dir / "t1.h5").string(), &a, {}),
+                    read_checkpoint((dir / "t2.h5").string(), &b, {}));
+}
