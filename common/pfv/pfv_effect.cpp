@@ -112,6 +112,7 @@ PfvEffect::PfvEffect(const FluidParams& params, const Scene& scene)
     timings_.remeshes = 1;
     pressure_.assign(network_.cell_count(), 0.0);
   }
+  if (params_.viscous_shear) shear_edges_ = shear_edges(network_);
   force_.assign(scene.particles.size(), Vec3::Zero());
   update_forces();
 }
@@ -206,6 +207,7 @@ void PfvEffect::remesh(const Scene& scene) {
   timings_.assembly = timings_.analysis = timings_.factorization = 0;
   ++timings_.remeshes;
   carry_pressure(old, pressure_);
+  if (params_.viscous_shear) shear_edges_ = shear_edges(network_);
   // The previous fluid step's positions, continued from the new reference, give
   // the new cells' volumes at that time: dV/dt stays a difference over one mesh.
   const MeshFrame& ref = network_.frame;
@@ -312,6 +314,7 @@ void PfvEffect::add_forces(Scene& scene) {
     scene.particles.force[p] += force_[p];
   for (int k = 0; k < 2; ++k)
     scene.plates[k].force += plate_force_[k];
+  if (params_.viscous_shear) add_viscous_shear(shear_edges_, params_.viscosity, scene);
   timings_.forces += seconds_since(t0);
 }
 

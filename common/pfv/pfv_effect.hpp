@@ -16,6 +16,7 @@
 #include "effects/effect.hpp"
 #include "pfv/pore_network.hpp"
 #include "pfv/pressure_solver.hpp"
+#include "pfv/viscous_shear.hpp"
 
 #include <array>
 #include <span>
@@ -108,6 +109,7 @@ private:
   std::vector<double> volume_now_, region_now_, volume_rate_, drop_;
   std::vector<Vec3> force_;
   std::array<Vec3, 2> plate_force_{Vec3::Zero(), Vec3::Zero()};
+  ShearEdges shear_edges_; ///< when [fluid] viscous_shear
   PfvTimings timings_;
 };
 

@@ -99,8 +99,11 @@ void expect_gradient_laws(const GradientForces& r, const Vec3& g, int axis) {
   EXPECT_NEAR(r.total[axis] / whole, 1.0, 0.01);
   EXPECT_GT(r.pressure_part[axis] / archimedes, 1.0);
   EXPECT_LT(r.pressure_part[axis] / whole, 1.0);
-  for (int k = 0; k < 3; ++k)
-    if (k != axis) EXPECT_LT(std::abs(r.total[k]), 0.01 * std::abs(whole));
+  for (int k = 0; k < 3; ++k) {
+    if (k != axis) {
+      EXPECT_LT(std::abs(r.total[k]), 0.01 * std::abs(whole));
+    }
+  }
 }
 
 TEST(FluidForces, UniformGradientAlongTheShearDirection) {
@@ -114,6 +117,46 @@ TEST(FluidForces, UniformGradientAlongTheShearDirection) {
 TEST(FluidForces, UniformGradientAcrossTheLayer) {
   const Vec3 g(0, 1e8, 0); // Pa/m, pressure rising upwards
   expect_gradient_laws(forces_of_gradient(g), g, 1);
+}
+
+} // namespace
+} // namespace gouge::pfv
+
+namespace gouge::pfv {
+namespace {
+
+// The optional viscous shear (SI eq. 9, third term): a rigid translation
+// shears no fluid, so it exerts nothing; a simple shear along x (velocity
+// rising with y) drags the lower spheres forwards and the upper ones back,
+// and as pairwise actions and reactions the forces add up to zero (round-off
+// relative to the sum of magnitudes).
+TEST(FluidForces, ViscousShearOpposesRelativeSliding) {
+  Scene s = testing::random_packing({});
+  FluidParams fp;
+  fp.viscous_shear = true;
+  PfvEffect fluid(fp, s);
+  for (Vec3& v : s.particles.velocity)
+    v = Vec3(0.3, -0.1, 0.2);
+  fluid.add_forces(s);
+  for (const Vec3& f : s.particles.force)
+    EXPECT_EQ(f.norm(), 0.0);
+
+  const double h = s.gap(), rate = 100.0; // 1/s
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    s.particles.velocity[i] = Vec3(rate * (s.particles.position[i].y() - 0.5 * h), 0, 0);
+    s.particles.force[i] = Vec3::Zero();
+  }
+  fluid.add_forces(s);
+  Vec3 total = Vec3::Zero(), lower = Vec3::Zero();
+  double magnitude = 0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    total += s.particles.force[i];
+    magnitude += s.particles.force[i].norm();
+    if (s.particles.position[i].y() < 0.5 * h) lower += s.particles.force[i];
+  }
+  EXPECT_GT(magnitude, 0.0);
+  EXPECT_LT(total.norm(), 1e-12 * magnitude);
+  EXPECT_GT(lower.x(), 0.1 * magnitude / static_cast<double>(s.particles.size()));
 }
 
 } // namespace

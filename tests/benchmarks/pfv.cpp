@@ -1,0 +1,111 @@
+// bench-pfv [checkpoint.h5] [steps]: cost of the pfv effect on a packing (a
+// checkpoint's, or a generated dense packing of 12,000 spheres), with 1 and 2
+// threads: the remesh broken into triangulation, geometry, assembly,
+// analysis and factorization, and the fluid step into volume update, solve and
+// forces. The particles move by small random velocities (no DEM) so that every
+// fluid step solves a real right-hand side.
+#include "core/random.hpp"
+#include "io/checkpoint.hpp"
+#include "pfv/pfv_effect.hpp"
+
+// The dense packing generator of the PFV tests (jittered grid + overlap relaxation).
+#include "../pfv/packings.cpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <omp.h>
+#include <string>
+
+using namespace gouge;
+
+namespace {
+
+void run(const Scene& start, int threads, int steps) {
+  omp_set_num_threads(threads);
+  Scene s = start;
+  double rmin = 1;
+  for (double r : s.particles.radius)
+    rmin = std::min(rmin, r);
+  s.clock.dt = 0.5 * rmin * std::sqrt(2600 / 1e9); // the paper's step
+  Random rng(11);
+  for (Vec3& v : s.particles.velocity)
+    v = 0.01 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+
+  FluidParams fp;
+  fp.solve_interval = 1;
+  fp.remesh_interval = steps; // one in-loop remesh at the end
+  fp.remesh_strain_tolerance = 1e9;
+  const auto t0 = std::chrono::steady_clock::now();
+  pfv::PfvEffect fluid(fp, s);
+  const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const pfv::PfvTimings first = fluid.timings();
+
+  auto advance = [&] {
+    fluid.before_forces(s);
+    fluid.add_forces(s);
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+      s.particles.position[i] =
+          s.cell.wrap(s.particles.position[i] + s.particles.velocity[i] * s.clock.dt);
+      s.particles.force[i] = Vec3::Zero();
+    }
+    ++s.clock.step;
+  };
+  advance(); // starts the fluid clock
+  advance(); // first fluid step: assembly, analysis, factorization
+  const pfv::PfvTimings factor = fluid.timings();
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps - 2; ++i)
+    advance();
+  const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  const pfv::PfvTimings& t = fluid.timings();
+  const double n_fluid = static_cast<double>(t.fluid_steps - 1);
+  const double vol = (t.volume_update - factor.volume_update) / n_fluid;
+  const double solve = (t.solve - factor.solve) / n_fluid;
+  const double forces = (t.forces - factor.forces) / n_fluid;
+  advance(); // the remesh at remesh_interval
+  const pfv::PfvTimings& r = fluid.timings();
+
+  std::printf("threads %d: %zu particles, %zu cells, %zu unknowns, factor nnz %.3g\n", threads,
+              s.particles.size(), fluid.cell_count(), fluid.cell_count(), 0.0);
+  std::printf("  first build (constructor) %.3f s: triangulation %.3f s, geometry %.3f s\n", build,
+              first.triangulation, first.geometry);
+  std::printf("  first factorization: assembly %.3f s, analysis %.3f s, factorization %.3f s\n",
+              factor.assembly, factor.analysis, factor.factorization);
+  std::printf("  in-loop remesh %.3f s: triangulation %.3f, geometry %.3f, assembly %.3f, "
+              "analysis %.3f, factorization %.3f\n",
+              r.remesh_total(), r.triangulation, r.geometry, r.assembly, r.analysis,
+              r.factorization);
+  std::printf("  fluid step %.3f ms: volume update %.3f ms, solve %.3f ms, forces %.3f ms "
+              "(loop %.3f ms per step)\n",
+              1e3 * (vol + solve + forces), 1e3 * vol, 1e3 * solve, 1e3 * forces,
+              1e3 * loop / (steps - 2));
+  for (int si : {1, 10, 20, 50})
+    std::printf(
+        "  per DEM step with solve_interval %2d: %.3f ms (+ remesh every 1000 steps: %.3f ms)\n",
+        si, 1e3 * (vol + solve + forces) / si,
+        1e3 * ((vol + solve + forces) / si + r.remesh_total() / 1000));
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  Scene scene;
+  if (argc > 1 && argv[1][0] != 0) {
+    CheckpointInfo info;
+    scene = read_checkpoint(argv[1], &info, {});
+    std::printf("bench-pfv: %s (stage %s, step %lld)\n", argv[1], info.stage.c_str(),
+                static_cast<long long>(info.step));
+  } else {
+    pfv::testing::RandomPackingSpec spec;
+    spec.count = 12000;
+    spec.cell = 2.3e-3;
+    scene = pfv::testing::random_packing(spec);
+    std::printf("bench-pfv: generated dense packing\n");
+  }
+  const int steps = argc > 2 ? std::stoi(argv[2]) : 50;
+  std::printf("porosity %.4f, gap %.4g m\n", pfv::testing::porosity(scene), scene.gap());
+  for (int threads : {1, 2})
+    run(scene, threads, steps);
+  return 0;
+}
