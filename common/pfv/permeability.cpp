@@ -8,7 +8,8 @@
 
 namespace gouge::pfv {
 
-PermeabilityResult measure_permeability(const PoreNetwork& net, double viscosity) {
+PermeabilityResult measure_permeability(const PoreNetwork& net) {
+  const double viscosity = net.viscosity;
   PermeabilityResult r;
   const std::size_t nc = net.cell_count(), nt = net.throat_count();
   r.cells = nc;

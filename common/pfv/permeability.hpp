@@ -25,7 +25,8 @@ struct PermeabilityResult {
   std::size_t throats = 0;
 };
 
-/// Measures the diagonal of the permeability tensor of `network` for viscosity mu.
-PermeabilityResult measure_permeability(const PoreNetwork& network, double viscosity);
+/// Measures the diagonal of the permeability tensor of `network` (its
+/// conductances were computed for network.viscosity; k does not depend on it).
+PermeabilityResult measure_permeability(const PoreNetwork& network);
 
 } // namespace gouge::pfv

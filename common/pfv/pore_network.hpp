@@ -70,7 +70,8 @@ struct MeshFrame {
 /// The pore network: one entry per real cell and per throat.
 struct PoreNetwork {
   PoreTopology topology;
-  MeshFrame frame; ///< positions at the remesh, where the geometry below was computed
+  MeshFrame frame;         ///< positions at the remesh, where the geometry below was computed
+  double viscosity = 1e-3; ///< Pa s, of the conductances below
 
   // Per cell.
   std::vector<std::uint8_t> plate_mask; ///< bit k set: the cell has plate k as a vertex

@@ -159,6 +159,7 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
     if (net.topology.unmatched_facets == 0) {
       const auto t1 = std::chrono::steady_clock::now();
       net.frame = frame;
+      net.viscosity = opt.viscosity;
       build_throats(net);
       compute_geometry(net, opt);
       if (times) times->geometry += seconds_since(t1);

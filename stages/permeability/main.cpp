@@ -49,9 +49,10 @@ int main(int argc, char** argv) {
     opt.viscosity = cfg.fluid.viscosity;
     opt.min_fluid_fraction = cfg.fluid.min_fluid_fraction;
     const pfv::PoreNetwork net = pfv::build_pore_network(std::move(frame), opt);
-    const pfv::PermeabilityResult r = pfv::measure_permeability(net, cfg.fluid.viscosity);
+    const pfv::PermeabilityResult r = pfv::measure_permeability(net);
 
     std::printf("%.6e %.6e %.6e\n", r.kx, r.ky, r.kz);
+    std::fflush(stdout);
     if (!o.quiet)
       std::fprintf(stderr,
                    "gouge-permeability: %zu particles, %zu pore cells; porosity %.4f (gap), fluid "

@@ -27,7 +27,7 @@ MeshFrame frame_of(const Scene& s) {
 TEST(Permeability, SteadyFlowConservesMass) {
   const Scene s = testing::random_packing({});
   const PoreNetwork net = build_pore_network(frame_of(s), {});
-  const PermeabilityResult r = measure_permeability(net, 1e-3);
+  const PermeabilityResult r = measure_permeability(net);
   ASSERT_GT(r.inflow, 0.0);
   EXPECT_NEAR(r.outflow / r.inflow, 1.0, 1e-9);
 }
@@ -44,7 +44,7 @@ TEST(Permeability, WithinAFactorTwoOfKozenyCarman) {
   spec.count = 600;
   const Scene s = testing::random_packing(spec);
   const PoreNetwork net = build_pore_network(frame_of(s), {});
-  const PermeabilityResult r = measure_permeability(net, 1e-3);
+  const PermeabilityResult r = measure_permeability(net);
   const double d = testing::mean_diameter(s), n = testing::porosity(s);
   const double kc = d * d * n * n * n / (180 * (1 - n) * (1 - n));
   std::printf("n = %.3f  D = %.3g m  k_KC = %.3g  k = (%.3g, %.3g, %.3g) core (%.3g, %.3g) m^2\n",

@@ -47,7 +47,7 @@ TEST(PressureDiffusion, LayerDecaysAsTheSeriesSolution) {
   const Scene s = testing::random_packing(spec);
   const PoreNetwork net = build_pore_network(frame_of(s), {});
   const double mu = 1e-3, kf = 1e5;
-  const PermeabilityResult perm = measure_permeability(net, mu);
+  const PermeabilityResult perm = measure_permeability(net);
   const double h = s.gap();
   const double c = perm.ky * kf / (mu * perm.fluid_porosity);
   const double tau = h * h / c;
