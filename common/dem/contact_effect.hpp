@@ -45,8 +45,14 @@ private:
   double tan_phi_;
   NeighbourSearch search_;
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;
-  std::vector<ContactResult> results_;
-  /// Per particle, the contacts it takes part in, in contact order: (index << 1) | (is j).
+  /// What a contact does to its second body (particle j or the plate), per contact.
+  struct JSideResult {
+    Vec3 force = Vec3::Zero();  ///< N
+    Vec3 torque = Vec3::Zero(); ///< N m (zero for a plate)
+  };
+  std::vector<JSideResult> results_;
+  std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
+  /// Per particle j, the particle contacts (i, j), in list order.
   std::vector<std::int32_t> gather_offsets_, gather_entries_;
   std::vector<std::int32_t> plate_contacts_;
   ContactTimings timings_;

@@ -52,6 +52,7 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
                           " (rerun with --resume)");
       }
       sim.step();
+      if (hooks.each_step) hooks.each_step(scene);
       const std::int64_t k = since_start();
       if (k % s.csv_interval == 0) {
         check_finite(scene, s.max_speed);

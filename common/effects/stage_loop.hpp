@@ -36,6 +36,8 @@ struct StageHooks {
   std::function<bool(const Scene&)> done;
   /// Short text for the progress line.
   std::function<std::string(const Scene&)> status;
+  /// Called after every step (e.g. to accumulate interval means); may be empty.
+  std::function<void(Scene&)> each_step;
 };
 
 /// Runs until done() or max_steps. `info` is the base of every checkpoint written.

@@ -5,6 +5,7 @@
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
 #include "dem/plate_glue.hpp"
+#include "dem/plate_stress_mean.hpp"
 #include "dem/steady_state.hpp"
 #include "dem/time_step.hpp"
 #include "effects/stage_context.hpp"
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
 
+    // shear_stress, normal_stress and friction are means over the steps since the last row.
     TimeSeries series({{"step", "1"},
                        {"time", "s"},
                        {"shear_strain", "1"},
@@ -68,14 +70,16 @@ int main(int argc, char** argv) {
                        {"unbalanced_force", "1"}});
     if (o.resume) series.restore(scene);
     auto strain_of = [&](const Scene& s) { return (s.plates[kTop].position.x() - slip0) / gap0; };
+    PlateStressMean plate_means(scene);
     auto row = [&](const Scene& s) {
       const Observables ob = measure(s, tan_phi, band);
+      const auto [sigma, tau] = plate_means.take(s);
       return std::vector<double>{double(s.clock.step),
                                  s.clock.time,
                                  strain_of(s),
-                                 ob.shear_stress,
-                                 ob.normal_stress,
-                                 ob.normal_stress > 0 ? ob.shear_stress / ob.normal_stress : 0,
+                                 tau,
+                                 sigma,
+                                 sigma > 0 ? tau / sigma : 0,
                                  ob.porosity_gap,
                                  ob.porosity_band,
                                  ob.gap,
@@ -132,7 +136,9 @@ int main(int argc, char** argv) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t step0 = scene.clock.step;
-    const StageOutcome outcome = run_stage_loop(sim, series, ls, info, {row, done, status});
+    auto each_step = [&](Scene& s) { plate_means.accumulate(s); };
+    const StageOutcome outcome =
+        run_stage_loop(sim, series, ls, info, {row, done, status, each_step});
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = scene.clock.step - step0;
