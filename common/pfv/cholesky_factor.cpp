@@ -43,8 +43,14 @@ double CholeskyFactor::factor_nonzeros() const {
   return static_cast<double>(factor_->nzmax);
 }
 
+std::vector<int> CholeskyFactor::ordering() const {
+  if (!factor_) return {};
+  const int* perm = static_cast<const int*>(factor_->Perm);
+  return std::vector<int>(perm, perm + n_);
+}
+
 void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
-                               double* factorization_seconds) {
+                               double* factorization_seconds, const std::vector<int>* ordering) {
   factored_ = false;
   const auto nnz = static_cast<std::size_t>(a.column_start[a.n]);
   cholmod_sparse* m = cholmod_allocate_sparse(a.n, a.n, nnz, 1, 1, -1, CHOLMOD_REAL, common_);
@@ -58,7 +64,13 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
   if (!same_pattern) {
     const auto t0 = std::chrono::steady_clock::now();
     if (factor_) cholmod_free_factor(&factor_, common_);
-    factor_ = cholmod_analyze(m, common_);
+    if (ordering && static_cast<int>(ordering->size()) == a.n) {
+      common_->method[0].ordering = CHOLMOD_GIVEN;
+      factor_ = cholmod_analyze_p(m, const_cast<int*>(ordering->data()), nullptr, 0, common_);
+      common_->method[0].ordering = CHOLMOD_METIS;
+    } else {
+      factor_ = cholmod_analyze(m, common_);
+    }
     if (analysis_seconds) *analysis_seconds += seconds_since(t0);
     if (!factor_) {
       cholmod_free_sparse(&m, common_);

@@ -31,8 +31,13 @@ public:
 
   /// Factorizes A. Throws NumericalError if A is not positive definite.
   /// Adds the wall-clock seconds of the analysis and the numeric factorization.
+  /// A new pattern is ordered by METIS, or by `ordering` when given (the
+  /// unknowns in elimination order, e.g. carried over from the previous mesh).
   void factorize(const LowerCsc& a, double* analysis_seconds = nullptr,
-                 double* factorization_seconds = nullptr);
+                 double* factorization_seconds = nullptr,
+                 const std::vector<int>* ordering = nullptr);
+  /// The elimination order of the current factor: unknown at each position.
+  std::vector<int> ordering() const;
   /// x = A^-1 b with the current factor (b and x of size n; they may alias).
   void solve(const double* b, double* x);
 

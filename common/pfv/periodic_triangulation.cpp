@@ -67,8 +67,7 @@ CellKey periodic_cell_key(const std::array<MeshVertex, 4>& cell) {
 }
 
 PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin) {
-  const double margin =
-      std::min(image_margin, 0.5 * std::min(frame.cell_size.x(), frame.cell_size.z()));
+  const double margin = std::min(image_margin, std::min(frame.cell_size.x(), frame.cell_size.z()));
   const std::size_t n = frame.position.size();
   const double lx = frame.cell_size.x(), lz = frame.cell_size.z();
   std::vector<MeshVertex> vertices;

@@ -21,7 +21,7 @@ inline constexpr double kPlateSphereFactor = 1e4;
 
 /// Triangulates the spheres of `frame` (positions in [0, L) along x and z, or
 /// close to it). Images are inserted for spheres within `image_margin` (at most
-/// half a period) of a periodic face. A real cell's facet whose neighbour has no
+/// one period) of a periodic face. A real cell's facet whose neighbour has no
 /// real counterpart (margin too small for the local cell size) is counted in
 /// PoreTopology::unmatched_facets; the caller retries with a larger margin.
 PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin);

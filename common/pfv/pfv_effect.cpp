@@ -92,6 +92,11 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
   }
 }
 
+/// Remeshes between two METIS orderings; in between the previous mesh's order
+/// is carried over (cells that survive keep their rank), which keeps the fill
+/// within a few percent and saves the ordering's cost (most of the analysis).
+constexpr std::int64_t kOrderingRefresh = 10;
+
 } // namespace
 
 double fluid_bulk_modulus(const FluidParams& p) {
@@ -198,6 +203,38 @@ void PfvEffect::carry_pressure(const PoreNetwork& old_net, const std::vector<dou
   }
 }
 
+void PfvEffect::carry_order(const PoreNetwork& old_net) {
+  const std::size_t nc = network_.cell_count();
+  std::vector<double> order(nc, std::numeric_limits<double>::quiet_NaN());
+  if (order_.size() == old_net.cell_count() && ++ordering_age_ < kOrderingRefresh) {
+    std::unordered_map<CellKey, double, CellKeyHash> kept;
+    kept.reserve(old_net.cell_count());
+    for (std::size_t c = 0; c < old_net.cell_count(); ++c)
+      if (std::isfinite(order_[c]))
+        kept.emplace(periodic_cell_key(old_net.topology.cells[c]), order_[c]);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const auto it = kept.find(periodic_cell_key(network_.topology.cells[c]));
+      if (it != kept.end()) order[c] = it->second;
+    }
+    // New cells go next to a ranked neighbour, a few throats deep at most.
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<double> next = order;
+      for (std::size_t c = 0; c < nc; ++c) {
+        if (std::isfinite(order[c])) continue;
+        for (std::int32_t e : network_.cell_throat[c]) {
+          const auto& cells = network_.throat_cells[e / 2];
+          const double r = order[cells[1 - (e & 1)]];
+          if (std::isfinite(r) && !(next[c] <= r + 0.5)) next[c] = r + 0.5;
+        }
+      }
+      order.swap(next);
+    }
+  } else {
+    ordering_age_ = 0;
+  }
+  order_ = std::move(order);
+}
+
 void PfvEffect::remesh(const Scene& scene) {
   PoreNetwork old = std::move(network_);
   NetworkBuildTimes times;
@@ -207,6 +244,7 @@ void PfvEffect::remesh(const Scene& scene) {
   timings_.assembly = timings_.analysis = timings_.factorization = 0;
   ++timings_.remeshes;
   carry_pressure(old, pressure_);
+  carry_order(old);
   if (params_.viscous_shear) shear_edges_ = shear_edges(network_);
   // The previous fluid step's positions, continued from the new reference, give
   // the new cells' volumes at that time: dV/dt stays a difference over one mesh.
@@ -275,7 +313,10 @@ void PfvEffect::before_forces(Scene& scene) {
     for (std::size_t c = 0; c < storage.size(); ++c)
       storage[c] = network_.fluid_volume[c] / (bulk_modulus_ * dt);
     solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &timings_.assembly,
-                    &timings_.analysis, &timings_.factorization);
+                    &timings_.analysis, &timings_.factorization, order_);
+    order_ = solver_.elimination_order();
+    for (double& r : order_)
+      if (r < 0) r = std::numeric_limits<double>::quiet_NaN();
     factored_dt_ = dt;
     system_dirty_ = false;
   }
@@ -328,9 +369,10 @@ void PfvEffect::save_state(Scene& scene) const {
     g["last_solve_fluid_volume"] = real_array(last_volume_);
   }
   g["pressure"] = real_array(pressure_);
+  if (order_.size() == network_.cell_count()) g["ordering"] = real_array(order_);
   StateArray steps;
   steps.integer = {remesh_step_, solve_step_, started_ ? 1 : 0,
-                   static_cast<std::int64_t>(network_.cell_count())};
+                   static_cast<std::int64_t>(network_.cell_count()), ordering_age_};
   g["steps"] = steps;
   scene.state["fluid"] = std::move(g);
 }
@@ -338,7 +380,7 @@ void PfvEffect::save_state(Scene& scene) const {
 void PfvEffect::restore(const Scene& scene) {
   const StateGroup& g = scene.state.at("fluid");
   const std::size_t n = scene.particles.size();
-  const auto& steps = state_entry(g, "steps", 4).integer;
+  const auto& steps = state_entry(g, "steps", 5).integer;
   MeshFrame ref;
   read_frame(g, "remesh", n, ref);
   ref.radius = scene.particles.radius;
@@ -348,6 +390,8 @@ void PfvEffect::restore(const Scene& scene) {
     throw UserError("/fluid/steps: the saved mesh had " + std::to_string(nc) +
                     " cells, the rebuilt one has " + std::to_string(network_.cell_count()));
   pressure_ = state_entry(g, "pressure", nc).real;
+  if (g.count("ordering")) order_ = state_entry(g, "ordering", nc).real;
+  ordering_age_ = steps[4];
   remesh_step_ = steps[0];
   solve_step_ = steps[1];
   started_ = steps[2] != 0;

@@ -76,18 +76,22 @@ public:
   std::span<const double> pressure() const { return pressure_; }
   const PfvTimings& timings() const { return timings_; }
   double bulk_modulus() const { return bulk_modulus_; }
+  /// Unknowns and non-zeros of the current Cholesky factor (0 before the first fluid step).
+  std::size_t unknowns() const { return solver_.prepared() ? solver_.unknowns() : 0; }
+  double factor_nonzeros() const { return solver_.factor_nonzeros(); }
   /// Fluid force on each particle from the latest pressure field, N.
   std::span<const Vec3> particle_forces() const { return force_; }
   /// Fluid force on each plate from the latest pressure field, N.
   const std::array<Vec3, 2>& plate_forces() const { return plate_force_; }
 
   /// Writes the restart state into scene.state["fluid"].
-  void save_state(Scene& scene) const;
+  void save_state(Scene& scene) const override;
 
 private:
   MeshFrame frame_of(const Scene& scene, const MeshFrame& reference) const;
   void remesh(const Scene& scene);
   void carry_pressure(const PoreNetwork& old_network, const std::vector<double>& old_pressure);
+  void carry_order(const PoreNetwork& old_network);
   void update_forces();
   void restore(const Scene& scene);
 
@@ -99,6 +103,10 @@ private:
   bool system_dirty_ = true;
   double factored_dt_ = 0;
 
+  /// Per cell, its rank in the factor's elimination order (NaN: none), carried
+  /// across remeshes so that METIS runs only every kOrderingRefresh remeshes.
+  std::vector<double> order_;
+  std::int64_t ordering_age_ = 0; ///< remeshes since the last METIS ordering
   std::vector<double> pressure_;
   std::vector<double> last_volume_; ///< fluid volumes at the last fluid step
   MeshFrame last_frame_;            ///< positions at the last fluid step (continuous)

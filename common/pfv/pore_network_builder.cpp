@@ -148,7 +148,7 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
         frame.radius.empty() ? 0.0 : *std::max_element(frame.radius.begin(), frame.radius.end());
     margin = 4.0 * rmax;
   }
-  const double half_period = 0.5 * std::min(frame.cell_size.x(), frame.cell_size.z());
+  const double period = std::min(frame.cell_size.x(), frame.cell_size.z());
   const double box = layer_volume(frame);
   std::string why;
   for (int attempt = 0; attempt < 5; ++attempt) {
@@ -173,8 +173,8 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
       why =
           std::to_string(net.topology.unmatched_facets) + " facets without a periodic counterpart";
     }
-    if (margin >= half_period) break;
-    margin = std::min(1.5 * margin, half_period);
+    if (margin >= period) break;
+    margin = std::min(1.5 * margin, period);
   }
   throw NumericalError("pfv: cannot build a periodic pore network (" + why + ", image margin " +
                        std::to_string(margin) + " m)");

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 namespace gouge::pfv {
 
@@ -30,7 +31,7 @@ double PressureSolver::known_value(const PoreNetwork& net, std::size_t c,
 void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> storage,
                              const std::array<bool, 2>& plate_dirichlet, std::int64_t pinned_cell,
                              double* assembly_seconds, double* analysis_seconds,
-                             double* factorization_seconds) {
+                             double* factorization_seconds, std::span<const double> order) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t nc = net.cell_count();
   dirichlet_ = plate_dirichlet;
@@ -103,8 +104,32 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
     }
     a.column_start[j + 1] = static_cast<int>(a.row.size());
   }
+  std::vector<int> given;
+  if (!order.empty()) {
+    bool complete = true;
+    for (int j = 0; j < n && complete; ++j)
+      complete = std::isfinite(order[cell_of[j]]);
+    if (complete) {
+      given.resize(n);
+      for (int j = 0; j < n; ++j)
+        given[j] = j;
+      std::stable_sort(given.begin(), given.end(),
+                       [&](int x, int y) { return order[cell_of[x]] < order[cell_of[y]]; });
+    }
+  }
   if (assembly_seconds) *assembly_seconds += seconds_since(t0);
-  factor_.factorize(a, analysis_seconds, factorization_seconds);
+  factor_.factorize(a, analysis_seconds, factorization_seconds, given.empty() ? nullptr : &given);
+}
+
+std::vector<double> PressureSolver::elimination_order() const {
+  std::vector<double> rank(row_.size(), -1.0);
+  const std::vector<int> perm = factor_.ordering();
+  std::vector<double> position(perm.size());
+  for (std::size_t k = 0; k < perm.size(); ++k)
+    position[perm[k]] = static_cast<double>(k);
+  for (std::size_t c = 0; c < row_.size(); ++c)
+    if (row_[c] >= 0) rank[c] = position[row_[c]];
+  return rank;
 }
 
 void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_pressure,

@@ -32,10 +32,15 @@ public:
   /// Assembles and factorizes. storage[c] = zeta_c (m^3/Pa per fluid step, may
   /// be 0 for a steady problem); pinned_cell >= 0 also makes that cell known
   /// (P = 0), which removes the constant null space of a closed steady problem.
+  /// `order` (optional, per cell) ranks the unknowns for elimination (e.g.
+  /// the previous mesh's order carried to this one): the factor's fill-reducing
+  /// ordering is then taken from it instead of computed by METIS.
   void prepare(const PoreNetwork& net, std::span<const double> storage,
                const std::array<bool, 2>& plate_dirichlet, std::int64_t pinned_cell = -1,
                double* assembly_seconds = nullptr, double* analysis_seconds = nullptr,
-               double* factorization_seconds = nullptr);
+               double* factorization_seconds = nullptr, std::span<const double> order = {});
+  /// Per cell, its position in the factor's elimination order (-1 if known).
+  std::vector<double> elimination_order() const;
 
   /// Solves SI eq. 8 from the previous pressures and the fluid volume rates
   /// dV_c/dt (m^3/s) and writes every cell's pressure (known cells get their

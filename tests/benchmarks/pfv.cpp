@@ -67,7 +67,7 @@ void run(const Scene& start, int threads, int steps) {
   const pfv::PfvTimings& r = fluid.timings();
 
   std::printf("threads %d: %zu particles, %zu cells, %zu unknowns, factor nnz %.3g\n", threads,
-              s.particles.size(), fluid.cell_count(), fluid.cell_count(), 0.0);
+              s.particles.size(), fluid.cell_count(), fluid.unknowns(), fluid.factor_nonzeros());
   std::printf("  first build (constructor) %.3f s: triangulation %.3f s, geometry %.3f s\n", build,
               first.triangulation, first.geometry);
   std::printf("  first factorization: assembly %.3f s, analysis %.3f s, factorization %.3f s\n",
