@@ -112,7 +112,8 @@ void read_fluid(TableReader r, FluidParams& p) {
 }
 
 void read_shear_stress_servo(TableReader r, ShearStressServoParams& p) {
-  p.plate_mass = r.number("plate_mass", p.plate_mass, Range::non_negative());
+  p.gain = r.number("gain", p.gain, Range::positive());
+  p.integral_time = r.number("integral_time", p.integral_time, Range::positive());
   p.max_velocity = r.number("max_velocity", p.max_velocity, Range::positive());
   r.finish();
 }

@@ -80,9 +80,10 @@ struct FluidParams {                   // [fluid], the pfv effect
   bool viscous_shear = false;       ///< add the viscous shear force (SI eq. 9, third term)
 };
 
-struct ShearStressServoParams { // [shear_stress_servo], dead load on the top plate
-  double plate_mass = 0;        ///< kg; 0 = the mass of the particles glued to the top plate
-  double max_velocity = 1.0;    ///< m/s, cap: a rupture shows as the plate running to it
+struct ShearStressServoParams { // [shear_stress_servo], PI servo of the top plate's x velocity
+  double gain = 1.0;           ///< m/s of plate velocity per unit relative stress error
+  double integral_time = 2e-5; ///< s, integral time of the servo
+  double max_velocity = 1.0;   ///< m/s, cap: a rupture shows as the plate running to it
 };
 
 struct InjectParams { // [inject], gouge-inject
@@ -94,7 +95,7 @@ struct InjectParams { // [inject], gouge-inject
   double damping = 0.0;
   double rupture_slip_velocity = 0.02;      ///< m/s, slip velocity that fires the rupture trigger
   double slip_after_rupture = 0.1e-3;       ///< m, run this much slip past the trigger
-  std::vector<double> snapshot_pressures{}; ///< Pa, extra snapshots (creep stage)
+  std::vector<double> snapshot_pressures{5e5}; ///< Pa, creep snapshots (end of these levels)
   std::int64_t checkpoint_every = 0;
   std::int64_t max_steps = 0;
 };

@@ -4,9 +4,11 @@
 // - "shear_stress_servo": x velocity from the shear-stress error (creep test at constant τ).
 // The normal servo is proportional, v = clamp(gain · (σ − σ₀)/σ₀, ±v_max): the plate has no
 // inertia, so the gain sets the time constant H σ₀ / (M gain) of the layer's response.
-// The shear servo is a dead load: the plate (mass M) is pushed by τ₀ A and held back by the
-// sample, M dv/dt = (τ₀ − τ) A, so a layer that can no longer carry τ₀ accelerates the plate
-// to the cap (a rupture), while a layer that carries it creeps.
+// The shear servo is proportional-integral on e = (τ₀ − τ)/τ₀:
+// v = clamp(gain · e + v_I, ±v_max), dv_I/dt = gain · e / integral_time. While the layer
+// carries τ₀ it creeps at the rate v_I settles to; once it cannot, e stays positive, v_I
+// grows and the plate runs to the cap (a rupture). The proportional part damps the
+// oscillation a pure dead load (integral only) would have on the layer's shear stiffness.
 #pragma once
 
 #include "effects/effect.hpp"
@@ -58,22 +60,26 @@ private:
 };
 
 struct ShearStressControlParams {
-  double target_stress = 0;  ///< Pa
-  double plate_mass = 1e-6;  ///< kg, inertia of the loaded plate
-  double max_velocity = 1.0; ///< m/s
+  double target_stress = 0;    ///< Pa
+  double gain = 1.0;           ///< m/s per unit relative error
+  double integral_time = 2e-5; ///< s
+  double max_velocity = 1.0;   ///< m/s
 };
 
 class ShearStressServo final : public Effect {
 public:
-  explicit ShearStressServo(ShearStressControlParams p) : params_(p) {}
+  /// Restores the integral from scene.state["shear_stress_servo"] when present.
+  ShearStressServo(ShearStressControlParams p, const Scene& scene);
   std::string_view name() const override { return "shear_stress_servo"; }
   unsigned hooks() const override { return kBeforeIntegration; }
   void before_integration(Scene& scene) override;
+  void save_state(Scene& scene) const override;
   void set_target(double pascal) { params_.target_stress = pascal; }
   double target() const { return params_.target_stress; }
 
 private:
   ShearStressControlParams params_;
+  double integral_velocity_ = 0; ///< m/s, v_I
 };
 
 } // namespace gouge

@@ -27,6 +27,9 @@ public:
   virtual void add_forces(Scene&) {}
   virtual void before_integration(Scene&) {}
   virtual void after_integration(Scene&) {}
+  /// Writes what the effect needs to continue bit-identically into scene.state
+  /// (called before every checkpoint write). Stateless effects keep the default.
+  virtual void save_state(Scene&) const {}
 };
 
 } // namespace gouge

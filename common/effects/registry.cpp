@@ -5,6 +5,7 @@
 #include "dem/gravity.hpp"
 #include "dem/local_damping.hpp"
 #include "dem/plate_control.hpp"
+#include "pfv/pfv_effect.hpp"
 
 #include <algorithm>
 #include <map>
@@ -36,17 +37,13 @@ std::unique_ptr<Effect> make_plate_drive(const EffectContext& c) {
 }
 
 std::unique_ptr<Effect> make_shear_stress_servo(const EffectContext& c) {
-  double mass = c.config.shear_stress_servo.plate_mass;
-  if (mass == 0) {
-    const auto& P = c.scene.particles;
-    for (std::size_t p = 0; p < P.size(); ++p)
-      if (P.group[p] == static_cast<int>(Group::TopPlate)) mass += P.mass[p];
-  }
-  if (!(mass > 0))
-    throw UserError(c.config.file + ": [shear_stress_servo] plate_mass: the top plate has no "
-                                    "glued particles; give a positive plate_mass");
+  const auto& p = c.config.shear_stress_servo;
   return std::make_unique<ShearStressServo>(
-      ShearStressControlParams{c.shear_stress, mass, c.config.shear_stress_servo.max_velocity});
+      ShearStressControlParams{c.shear_stress, p.gain, p.integral_time, p.max_velocity}, c.scene);
+}
+
+std::unique_ptr<Effect> make_pfv(const EffectContext& c) {
+  return std::make_unique<pfv::PfvEffect>(c.config.fluid, c.scene);
 }
 
 std::unique_ptr<Effect> make_gravity(const EffectContext&) {
@@ -67,7 +64,8 @@ const std::vector<EffectEntry>& effect_registry() {
       {"damping", "Cundall local damping", &make_damping},
       {"plate_servo", "top plate vertical servo on sigma_n", &make_plate_servo},
       {"plate_drive", "top plate at constant x velocity", &make_plate_drive},
-      {"shear_stress_servo", "dead load tau on the top plate", &make_shear_stress_servo},
+      {"shear_stress_servo", "PI servo of the top plate x velocity on tau", &make_shear_stress_servo},
+      {"pfv", "pore-scale finite-volume fluid (DEM-PFV)", &make_pfv},
       {"gravity", "gravity on free particles", &make_gravity},
   };
   return table;

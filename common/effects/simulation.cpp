@@ -26,6 +26,10 @@ bool Simulation::has(std::string_view name) const {
   return false;
 }
 
+void Simulation::save_state() {
+  for (const auto& e : effects_) e->save_state(scene_);
+}
+
 void Simulation::step() {
   auto& P = scene_.particles;
   double t0 = now();

@@ -32,6 +32,8 @@ public:
     return nullptr;
   }
   bool has(std::string_view name) const;
+  /// Every effect's save_state(): call before writing a checkpoint.
+  void save_state();
   const std::vector<std::unique_ptr<Effect>>& effects() const { return effects_; }
 
   /// Wall time per effect (all hooks) and for integration since the last reset.

@@ -32,6 +32,7 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
   const std::int64_t start = stage_start(scene, s.stage, s.resuming);
   Progress progress(s.stage, s.max_steps, s.quiet, s.progress_interval);
   auto write_state = [&](const std::string& path, const std::string& kind) {
+    sim.save_state();
     series.save(scene);
     CheckpointInfo i = info;
     i.labels["checkpoint_kind"] = kind;

@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
     info.results["unbalanced_force"] = ob.unbalanced_force;
     info.results["converged"] = outcome == StageOutcome::Done ? 1.0 : 0.0;
     info.results["dt"] = scene.clock.dt;
+    sim.save_state();
     series.save(scene);
     series.write_csv(sibling_path(o.out, "", ".csv"));
     write_checkpoint(o.out, scene, info);

@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
     info.results["normal_stress"] = ob.normal_stress;
     info.results["dt"] = scene.clock.dt;
     info.labels["porosity_ss_definition"] = "1 - V_solid / (gap * Lx * Lz), window mean";
+    sim.save_state();
     series.save(scene);
     series.write_csv(sibling_path(o.out, "", ".csv"));
     write_checkpoint(o.out, scene, info);

@@ -1,0 +1,250 @@
+// gouge-inject: the pore-pressure-step creep test of the paper. From the sheared steady
+// state, the shear stress is held at shear_stress_ratio × tau_ss (dead load on the top
+// plate), σ_n at [compact] normal_stress (servo on contacts + fluid), and the pore
+// pressure imposed on the bottom plate's cells rises by pressure_step every
+// steps_per_pressure_step steps from 0, no flux elsewhere, with the semi-implicit DEM-PFV
+// coupling (SI eqs. 8-9), until the layer slips: the rupture trigger fires when the mean
+// slip velocity over a time-series interval exceeds rupture_slip_velocity.
+// Snapshots for analysis: <stem>-start.h5 (P = 0), <stem>-creep-<kPa>kPa.h5 (end of the
+// pressure levels in snapshot_pressures), <stem>-rupture.h5 (at the trigger).
+#include "core/errors.hpp"
+#include "dem/contact_effect.hpp"
+#include "dem/observables.hpp"
+#include "dem/plate_stress_mean.hpp"
+#include "dem/time_step.hpp"
+#include "effects/stage_context.hpp"
+#include "effects/stage_loop.hpp"
+#include "io/stage_io.hpp"
+#include "pfv/pfv_effect.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+using namespace gouge;
+
+namespace {
+
+/// Progress of the test kept in the scene state, so a resumed run continues it exactly.
+struct InjectState {
+  std::vector<double>& v;
+  explicit InjectState(Scene& s) : v(s.state["inject"]["progress"].real) {
+    if (v.size() != 9) v.assign(9, 0.0);
+  }
+  // 0 start step, 1 slip at start, 2 fired (0/1), 3 critical pressure, 4 slip at trigger,
+  // 5 slip at the last row, 6 time at the last row, 7 snapshots written (count), 8 started
+  double& start_step() { return v[0]; }
+  double& start_slip() { return v[1]; }
+  double& fired() { return v[2]; }
+  double& critical_pressure() { return v[3]; }
+  double& trigger_slip() { return v[4]; }
+  double& row_slip() { return v[5]; }
+  double& row_time() { return v[6]; }
+  double& snapshots() { return v[7]; }
+  double& started() { return v[8]; }
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+  StageSpec spec{"gouge-inject", "Pore-pressure-step creep test on a sheared layer (DEM-PFV)",
+                 true, true, true, true, {}};
+  return run_stage(argc, argv, spec, [](const StageOptions& o) {
+    StageInput in = open_stage(o, {"shear"}, "inject");
+    const SceneConfig& cfg = in.config;
+    const InjectParams& ip = cfg.inject;
+    Scene& scene = in.scene;
+    const std::string tau_key = o.resume ? "tau_ss_input" : "tau_ss";
+    if (!in.input_info.results.contains(tau_key))
+      throw UserError((o.resume ? resume_path(o.out) : o.in) + ": root attribute " + tau_key +
+                      " is missing (not a steady-state shear checkpoint?)");
+    const double tau_ss = in.input_info.results.at(tau_key);
+    if (std::find(ip.effects.begin(), ip.effects.end(), "pfv") == ip.effects.end())
+      throw UserError(cfg.file + ": [inject] effects: must list \"pfv\" (the stage imposes a pore "
+                                 "pressure)");
+    scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
+                                      cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
+    InjectState st(scene);
+    if (!o.resume) {
+      // Rotations are accumulated from the injection start (SI §2.2).
+      for (auto& r : scene.particles.rotation) r.setZero();
+      scene.state.erase("fluid");
+      st.v.assign(9, 0.0);
+      st.start_step() = double(scene.clock.step);
+      st.start_slip() = scene.plates[kTop].position.x();
+      st.row_slip() = st.start_slip();
+      st.row_time() = scene.clock.time;
+    }
+    const std::int64_t start = static_cast<std::int64_t>(st.start_step());
+    Simulation sim(scene, build_effects(ip.effects, stage_context(cfg, scene, "inject", tau_ss),
+                                        "[inject] effects"));
+    auto* fluid = sim.find<pfv::PfvEffect>();
+    const double tan_phi = std::tan(cfg.material.friction_angle_rad);
+    const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
+                                                              : 3 * cfg.sample.diameter_max;
+    auto level_pressure = [&](std::int64_t k) {
+      return double(k / ip.steps_per_pressure_step) * ip.pressure_step;
+    };
+    auto imposed = [&](const Scene& s) { return level_pressure(s.clock.step - start); };
+    fluid->set_plate_pressure(kBottom, imposed(scene));
+    fluid->set_no_flux(kTop);
+
+    CheckpointInfo info = output_info(cfg, "inject");
+    info.results["tau_ss_input"] = tau_ss;
+    info.results["shear_stress_target"] = ip.shear_stress_ratio * tau_ss;
+    std::vector<std::string> snapshot_files;
+    auto snapshot = [&](const std::string& tag) {
+      const std::string path = sibling_path(o.out, "-" + tag, ".h5");
+      CheckpointInfo i = info;
+      i.labels["snapshot"] = tag;
+      i.results["imposed_pressure"] = imposed(scene);
+      sim.save_state();
+      write_checkpoint(path, scene, i);
+      snapshot_files.push_back(std::filesystem::path(path).filename().string());
+      st.snapshots() += 1;
+    };
+    if (st.started() == 0) {
+      snapshot("start");
+      st.started() = 1;
+    }
+
+    // Effective normal stress on the top plate: total minus the fluid's share (on the
+    // plate face and on the glued particles).
+    auto fluid_normal_stress = [&](const Scene& s) {
+      double f = fluid->plate_forces()[kTop].y();
+      const auto pf = fluid->particle_forces();
+      for (std::size_t p = 0; p < s.particles.size(); ++p)
+        if (s.particles.group[p] == static_cast<int>(Group::TopPlate) && p < pf.size())
+          f += pf[p].y();
+      return f / s.cell.area();
+    };
+    PlateStressMean plate_means(scene);
+    TimeSeries series({{"step", "1"},
+                       {"time", "s"},
+                       {"imposed_pressure", "Pa"},
+                       {"mean_pore_pressure", "Pa"},
+                       {"max_pore_pressure", "Pa"},
+                       {"min_pore_pressure", "Pa"},
+                       {"normal_stress", "Pa"},
+                       {"effective_normal_stress", "Pa"},
+                       {"shear_stress", "Pa"},
+                       {"friction", "1"},
+                       {"slip", "m"},
+                       {"slip_velocity", "m/s"},
+                       {"porosity_gap", "1"},
+                       {"thickness", "m"},
+                       {"contacts", "1"},
+                       {"sliding_contacts", "1"},
+                       {"kinetic_energy", "J"},
+                       {"fluid_solve_time", "s"}});
+    if (o.resume) series.restore(scene);
+    double last_velocity = 0;
+    auto row = [&](const Scene& s) {
+      const Observables ob = measure(s, tan_phi, band);
+      const auto [sigma, tau] = plate_means.take(s);
+      const double effective = sigma - fluid_normal_stress(s);
+      const double slip = s.plates[kTop].position.x() - st.start_slip();
+      const double dt_row = s.clock.time - st.row_time();
+      last_velocity = dt_row > 0 ? (s.plates[kTop].position.x() - st.row_slip()) / dt_row
+                                 : s.plates[kTop].velocity.x();
+      st.row_slip() = s.plates[kTop].position.x();
+      st.row_time() = s.clock.time;
+      const auto ps = fluid->pressure_stats();
+      return std::vector<double>{double(s.clock.step), s.clock.time, imposed(s), ps.mean, ps.max,
+                                 ps.min, sigma, effective, tau,
+                                 effective > 0 ? tau / effective : 0, slip, last_velocity,
+                                 ob.porosity_gap, ob.gap, double(ob.contacts + ob.plate_contacts),
+                                 double(ob.sliding), ob.kinetic_energy, fluid->timings().solve};
+    };
+    std::size_t next_snapshot = 0;
+    std::vector<double> snap_p = ip.snapshot_pressures;
+    std::sort(snap_p.begin(), snap_p.end());
+    // Skip the creep snapshots a resumed run already wrote (the start one is first).
+    next_snapshot = std::min<std::size_t>(snap_p.size(), std::size_t(std::max(0.0, st.snapshots() - 1)));
+    auto each_step = [&](Scene& s) {
+      plate_means.accumulate(s);
+      const std::int64_t k = s.clock.step - start;
+      // The last step of a pressure level holding a snapshot pressure: the creep state.
+      if (next_snapshot < snap_p.size() && k % ip.steps_per_pressure_step == 0 && k > 0 &&
+          level_pressure(k - 1) >= snap_p[next_snapshot]) {
+        char tag[64];
+        std::snprintf(tag, sizeof tag, "creep-%.0fkPa", level_pressure(k - 1) / 1e3);
+        snapshot(tag);
+        while (next_snapshot < snap_p.size() && snap_p[next_snapshot] <= level_pressure(k - 1))
+          ++next_snapshot;
+      }
+      fluid->set_plate_pressure(kBottom, imposed(s));
+    };
+    auto done = [&](const Scene& s) {
+      const double p = imposed(s);
+      if (st.fired() == 0 && p > 0 && last_velocity > ip.rupture_slip_velocity) {
+        st.fired() = 1;
+        st.critical_pressure() = p;
+        st.trigger_slip() = s.plates[kTop].position.x();
+        snapshot("rupture");
+        if (!o.quiet)
+          std::fprintf(stderr, "[inject] rupture trigger at step %lld: imposed P = %.4g Pa, slip "
+                               "velocity %.3g m/s\n",
+                       static_cast<long long>(s.clock.step), p, last_velocity);
+      }
+      if (st.fired() != 0)
+        return s.plates[kTop].position.x() - st.trigger_slip() >= ip.slip_after_rupture;
+      return p > ip.max_pressure;
+    };
+    auto status = [&](const Scene& s) {
+      const auto ps = fluid->pressure_stats();
+      char b[200];
+      std::snprintf(b, sizeof b, "P=%.4g Pa  mean p=%.4g Pa  slip=%.3g m  v=%.3g m/s", imposed(s),
+                    ps.mean, s.plates[kTop].position.x() - st.start_slip(),
+                    s.plates[kTop].velocity.x());
+      return std::string(b);
+    };
+    StageLoopSettings ls;
+    ls.stage = "inject";
+    ls.out = o.out;
+    ls.max_steps = ip.max_steps;
+    ls.csv_interval = cfg.output.csv_interval;
+    ls.check_interval = cfg.output.csv_interval;
+    ls.checkpoint_every = ip.checkpoint_every;
+    ls.quiet = o.quiet;
+    ls.resuming = o.resume;
+    ls.progress_interval = cfg.output.progress_interval;
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t step0 = scene.clock.step;
+    const StageOutcome outcome =
+        run_stage_loop(sim, series, ls, info, {row, done, status, each_step});
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::int64_t steps = scene.clock.step - step0;
+
+    if (st.fired() != 0) info.results["critical_pressure"] = st.critical_pressure();
+    info.results["final_imposed_pressure"] = imposed(scene);
+    info.results["slip"] = scene.plates[kTop].position.x() - st.start_slip();
+    info.results["dt"] = scene.clock.dt;
+    std::string files;
+    for (const auto& f : snapshot_files) files += (files.empty() ? "" : ";") + f;
+    info.labels["snapshots_this_run"] = files;
+    sim.save_state();
+    series.save(scene);
+    series.write_csv(sibling_path(o.out, "", ".csv"));
+    write_checkpoint(o.out, scene, info);
+    std::remove(resume_path(o.out).c_str());
+    if (st.fired() == 0)
+      std::fprintf(stderr, "gouge-inject: warning: no rupture before %s (imposed P = %.4g Pa)\n",
+                   outcome == StageOutcome::MaxSteps ? "max_steps" : "max_pressure",
+                   imposed(scene));
+    const auto& ft = fluid->timings();
+    if (!o.quiet)
+      std::fprintf(stderr,
+                   "[inject] %s after %lld steps: critical pressure %.4g Pa, slip %.3g m; %.1f "
+                   "us/step; fluid: %lld remeshes (last %.3f s), %lld solves (%.3f s), forces "
+                   "%.3f s -> %s\n",
+                   st.fired() != 0 ? "rupture" : "stopped", static_cast<long long>(steps),
+                   st.fired() != 0 ? st.critical_pressure() : NAN,
+                   scene.plates[kTop].position.x() - st.start_slip(),
+                   steps ? 1e6 * wall / steps : 0.0, static_cast<long long>(ft.remeshes),
+                   ft.remesh_total(), static_cast<long long>(ft.fluid_steps), ft.solve, ft.forces,
+                   o.out.c_str());
+  });
+}
