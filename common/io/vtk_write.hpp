@@ -1,0 +1,17 @@
+// Atomic writing of VTK XML files: to "<path>.tmp" in the same folder, then
+// renamed into place, so an interrupted write never leaves a half file.
+#pragma once
+
+#include <string>
+
+class vtkPolyData;
+
+namespace gouge {
+
+/// Writes binary appended VTK XML PolyData. Throws UserError naming the path on failure.
+void write_polydata_atomic(const std::string& path, vtkPolyData* data);
+
+/// Renames tmp onto path, or removes tmp and throws UserError naming path.
+void commit_temporary(const std::string& tmp, const std::string& path);
+
+} // namespace gouge
