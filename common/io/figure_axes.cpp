@@ -42,6 +42,12 @@ Range nice_range(double lo, double hi, int target) {
 std::string tick_label(double v, double step) {
   if (std::abs(v) < 1e-9 * std::abs(step)) v = 0;
   char b[32];
+  step = std::abs(step);
+  if (std::abs(v) < 1e6 && step >= 1e-4) { // fixed notation with the step's decimals
+    const int decimals = std::max(0, int(std::ceil(-std::log10(step) - 1e-9)));
+    std::snprintf(b, sizeof b, "%.*f", decimals, v);
+    return b;
+  }
   for (int digits = 1; digits < 16; ++digits) {
     std::snprintf(b, sizeof b, "%.*g", digits, v);
     double back = 0;
@@ -89,8 +95,10 @@ void Axes::draw(Canvas& c, const std::string& xlabel, const std::string& ylabel,
   c.line(x1_, y0_, x1_, y1_, 1.5, frame);
   if (!xlabel.empty() && x_labels)
     c.text(0.5 * (x0_ + x1_), y1_ + 10 + kLineHeight * s, xlabel, frame, s, Align::Center);
-  if (!ylabel.empty())
-    c.text_vertical(x0_ - 16 - widest - kLineHeight * s, 0.5 * (y0_ + y1_), ylabel, frame, s);
+  if (!ylabel.empty()) {
+    const int ls = Canvas::text_width(ylabel, s) <= y1_ - y0_ ? s : 1; // long labels smaller
+    c.text_vertical(x0_ - 16 - widest - kLineHeight * ls, 0.5 * (y0_ + y1_), ylabel, frame, ls);
+  }
 }
 
 void draw_colorbar(Canvas& c, double x0, double y0, double x1, double y1, Range range,
@@ -110,8 +118,8 @@ void draw_colorbar(Canvas& c, double x0, double y0, double x1, double y1, Range 
   for (double v : ticks) {
     if (v < range.lo - 1e-9 * step || v > range.hi + 1e-9 * step) continue;
     const double y = y1 - (v - range.lo) / (range.hi - range.lo) * (y1 - y0);
-    c.line(x1, y, x1 + 5, y, 1.5, frame);
-    c.text(x1 + 8, y - kGlyphHeight + 2, tick_label(v, step), frame, 2);
+    c.line(x1, y, x1 + 4, y, 1.5, frame);
+    c.text(x1 + 12, y - kGlyphHeight + 2, tick_label(v, step), frame, 2);
   }
   c.text(0.5 * (x0 + x1), y0 - 2 * kLineHeight - 4, title, frame, 2, Align::Center);
 }

@@ -1,0 +1,96 @@
+#include "post_inputs.hpp"
+
+#include "core/errors.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+namespace gouge::post {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The snapshots of an inject output with stem `stem` in `dir`, in test order.
+std::vector<std::string> snapshots_of(const fs::path& dir, const std::string& stem) {
+  std::vector<std::string> out;
+  const fs::path start = dir / (stem + "-start.h5");
+  if (!fs::exists(start)) return out;
+  out.push_back(start.string());
+  std::vector<std::pair<double, std::string>> creep;
+  const std::string prefix = stem + "-creep-", suffix = "kPa.h5";
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.size() > prefix.size() + suffix.size() && f.starts_with(prefix) && f.ends_with(suffix))
+      creep.emplace_back(std::atof(f.substr(prefix.size()).c_str()), e.path().string());
+  }
+  std::sort(creep.begin(), creep.end());
+  for (const auto& c : creep)
+    out.push_back(c.second);
+  const fs::path rupture = dir / (stem + "-rupture.h5");
+  if (fs::exists(rupture)) out.push_back(rupture.string());
+  return out;
+}
+
+} // namespace
+
+std::vector<std::string> resolve_inputs(const std::vector<std::string>& given) {
+  std::vector<std::string> out;
+  for (const std::string& g : given) {
+    const fs::path p(g);
+    if (fs::is_directory(p)) {
+      std::vector<std::string> stems;
+      for (const auto& e : fs::directory_iterator(p)) {
+        const std::string f = e.path().filename().string();
+        if (f.ends_with("-start.h5")) stems.push_back(f.substr(0, f.size() - 9));
+      }
+      std::sort(stems.begin(), stems.end());
+      if (stems.empty())
+        throw UserError(g + ": no injection snapshots (*-start.h5) in this folder");
+      for (const auto& s : stems)
+        for (auto& f : snapshots_of(p, s))
+          out.push_back(f);
+    } else if (fs::exists(p)) {
+      auto snaps = snapshots_of(p.parent_path().empty() ? fs::path(".") : p.parent_path(),
+                                p.stem().string());
+      if (snaps.empty())
+        out.push_back(g);
+      else
+        out.insert(out.end(), snaps.begin(), snaps.end());
+    } else {
+      throw UserError(g + ": cannot open (--in)");
+    }
+  }
+  return out;
+}
+
+std::vector<PostInput> load_inputs(const std::vector<std::string>& paths) {
+  std::vector<PostInput> inputs;
+  std::set<std::string> names;
+  for (const std::string& path : paths) {
+    PostInput in;
+    in.path = path;
+    in.name = fs::path(path).stem().string();
+    if (!names.insert(in.name).second)
+      throw UserError(path + ": another input has the name " + in.name +
+                      " (its outputs would overwrite each other)");
+    in.scene = read_checkpoint(path, &in.info, {});
+    inputs.push_back(std::move(in));
+  }
+  return inputs;
+}
+
+std::vector<std::string> series_csv_paths(const std::vector<PostInput>& inputs) {
+  std::set<std::string> out;
+  std::set<fs::path> dirs;
+  for (const auto& in : inputs)
+    dirs.insert(fs::absolute(in.path).parent_path());
+  for (const auto& d : dirs)
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.is_regular_file() && e.path().extension() == ".csv") out.insert(e.path().string());
+  return {out.begin(), out.end()};
+}
+
+} // namespace gouge::post
