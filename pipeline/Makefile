@@ -14,6 +14,9 @@ RUN     ?= $(ROOT)/runs/$(NAME)
 BUILD   ?= $(ROOT)/build
 BIN     := $(BUILD)/bin
 THREADS ?= 0
+# One BLAS thread: the per-step pressure solves are small, and BLAS threads on top of
+# OpenMP's fight for the two cores (measured: 10x slower solves with threaded BLAS).
+export OPENBLAS_NUM_THREADS ?= 1
 SET     ?=
 FLAGS   := --config $(CONFIG_PATH) --threads $(THREADS) $(foreach s,$(SET),--set $(s))
 
@@ -25,7 +28,7 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
 BENCH_PACKAGES := yade
 
 .PHONY: all deps bench-deps build test generate compact shear inject post clean-run FORCE
-all: shear
+all: post
 
 deps:
 	@missing=""; for p in $(PACKAGES); do \
@@ -54,13 +57,14 @@ space := $(empty) $(empty)
 SECTIONS_generate := sample
 SECTIONS_compact  := sample material time plate_servo output compact post
 SECTIONS_shear    := material time plate_servo output compact shear post
+SECTIONS_inject   := material time plate_servo output compact fluid shear_stress_servo inject post
 STAMP = $(RUN)/.sections-$(1)
 define section_stamp
 $(RUN)/.sections-$(1): FORCE | build $(RUN)
 	@$(BIN)/gouge-config $(FLAGS) --sections $(subst $(space),$(comma),$(strip $(SECTIONS_$(1)))) > $$@.new
 	@cmp -s $$@.new $$@ && rm $$@.new || mv $$@.new $$@
 endef
-$(foreach s,generate compact shear,$(eval $(call section_stamp,$(s))))
+$(foreach s,generate compact shear inject,$(eval $(call section_stamp,$(s))))
 
 $(RUN):
 	@mkdir -p $@
@@ -68,6 +72,8 @@ $(RUN):
 generate: $(RUN)/generate.h5
 compact: $(RUN)/compact.h5
 shear: $(RUN)/shear.h5
+inject: $(RUN)/inject.h5
+post: $(RUN)/post/.done
 
 $(RUN)/generate.h5: $(call STAMP,generate) $(BIN)/gouge-generate
 	$(BIN)/gouge-generate $(FLAGS) --out $@
@@ -77,6 +83,15 @@ $(RUN)/compact.h5: $(RUN)/generate.h5 $(call STAMP,compact) $(BIN)/gouge-compact
 
 $(RUN)/shear.h5: $(RUN)/compact.h5 $(call STAMP,shear) $(BIN)/gouge-shear
 	$(BIN)/gouge-shear $(FLAGS) --in $< --out $@
+
+$(RUN)/inject.h5: $(RUN)/shear.h5 $(call STAMP,inject) $(BIN)/gouge-inject
+	$(BIN)/gouge-inject $(FLAGS) --in $< --out $@
+
+SECTIONS_post := material post
+$(eval $(call section_stamp,post))
+$(RUN)/post/.done: $(RUN)/inject.h5 $(call STAMP,post) $(BIN)/gouge-post
+	$(BIN)/gouge-post $(FLAGS) --in $< --out $(RUN)/post
+	@touch $@
 
 $(BIN)/%: | build ;
 

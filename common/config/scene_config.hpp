@@ -81,9 +81,9 @@ struct FluidParams {                   // [fluid], the pfv effect
 };
 
 struct ShearStressServoParams { // [shear_stress_servo], PI servo of the top plate's x velocity
-  double gain = 1.0;           ///< m/s of plate velocity per unit relative stress error
-  double integral_time = 2e-5; ///< s, integral time of the servo
-  double max_velocity = 1.0;   ///< m/s, cap: a rupture shows as the plate running to it
+  double gain = 2.0;            ///< m/s of plate velocity per unit relative stress error
+  double integral_time = 6e-5;  ///< s, integral time of the servo
+  double max_velocity = 1.0;    ///< m/s, cap: a rupture shows as the plate running to it
 };
 
 struct InjectParams { // [inject], gouge-inject
@@ -93,8 +93,9 @@ struct InjectParams { // [inject], gouge-inject
   std::int64_t steps_per_pressure_step = 3000;
   double max_pressure = 5e6; ///< Pa, stop when reached
   double damping = 0.0;
-  double rupture_slip_velocity = 0.02;      ///< m/s, slip velocity that fires the rupture trigger
-  double slip_after_rupture = 0.1e-3;       ///< m, run this much slip past the trigger
+  double rupture_slip_velocity =
+      0.1; ///< m/s, row-mean slip velocity that fires the rupture trigger
+  double slip_after_rupture = 0.1e-3;          ///< m, run this much slip past the trigger
   std::vector<double> snapshot_pressures{5e5}; ///< Pa, creep snapshots (end of these levels)
   std::int64_t checkpoint_every = 0;
   std::int64_t max_steps = 0;

@@ -16,10 +16,9 @@ ShearStressServo::ShearStressServo(ShearStressControlParams p, const Scene& scen
   if (g != scene.state.end()) {
     const auto a = g->second.find("integral_velocity");
     if (a != g->second.end() && a->second.real.size() == 1) integral_velocity_ = a->second.real[0];
-  } else {
-    // A fresh start continues the plate's current motion rather than jolting it.
-    integral_velocity_ = scene.plates[kTop].velocity.x();
   }
+  // A fresh start begins with no integral: the proportional part alone first brings the
+  // layer to the target stress.
 }
 
 void ShearStressServo::before_integration(Scene& scene) {

@@ -8,7 +8,10 @@
 // v = clamp(gain · e + v_I, ±v_max), dv_I/dt = gain · e / integral_time. While the layer
 // carries τ₀ it creeps at the rate v_I settles to; once it cannot, e stays positive, v_I
 // grows and the plate runs to the cap (a rupture). The proportional part damps the
-// oscillation a pure dead load (integral only) would have on the layer's shear stiffness.
+// oscillation a pure dead load (integral only) would have on the layer's shear stiffness:
+// with a = gain · G / (τ₀ H) (G/H the layer's shear stiffness per area, ~5e10 Pa/m here),
+// the damping ratio is sqrt(a · integral_time) / 2, about 1 for the defaults, and the
+// plate answers a stress error within ~1/a ≈ 1e-5 s.
 #pragma once
 
 #include "effects/effect.hpp"
@@ -61,8 +64,8 @@ private:
 
 struct ShearStressControlParams {
   double target_stress = 0;    ///< Pa
-  double gain = 1.0;           ///< m/s per unit relative error
-  double integral_time = 2e-5; ///< s
+  double gain = 2.0;           ///< m/s per unit relative error
+  double integral_time = 6e-5; ///< s
   double max_velocity = 1.0;   ///< m/s
 };
 

@@ -64,7 +64,8 @@ const std::vector<EffectEntry>& effect_registry() {
       {"damping", "Cundall local damping", &make_damping},
       {"plate_servo", "top plate vertical servo on sigma_n", &make_plate_servo},
       {"plate_drive", "top plate at constant x velocity", &make_plate_drive},
-      {"shear_stress_servo", "PI servo of the top plate x velocity on tau", &make_shear_stress_servo},
+      {"shear_stress_servo", "PI servo of the top plate x velocity on tau",
+       &make_shear_stress_servo},
       {"pfv", "pore-scale finite-volume fluid (DEM-PFV)", &make_pfv},
       {"gravity", "gravity on free particles", &make_gravity},
   };

@@ -27,7 +27,8 @@ bool Simulation::has(std::string_view name) const {
 }
 
 void Simulation::save_state() {
-  for (const auto& e : effects_) e->save_state(scene_);
+  for (const auto& e : effects_)
+    e->save_state(scene_);
 }
 
 void Simulation::step() {

@@ -6,6 +6,10 @@
 #include "io/stage_cli.hpp"
 #include "io/stage_io.hpp"
 
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+
 namespace gouge {
 
 namespace {
@@ -40,12 +44,18 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
   };
   auto since_start = [&] { return scene.clock.step - start; };
   if (series.rows() == 0) series.add_row(hooks.row(scene));
+  auto last_csv = std::chrono::steady_clock::now();
+  // Tests of interruption: GOUGE_TEST_INTERRUPT_STEP=k sends this process SIGINT before
+  // step k of the stage, through the real handler (a deterministic Ctrl-C).
+  const char* env = std::getenv("GOUGE_TEST_INTERRUPT_STEP");
+  const std::int64_t k_interrupt_at = env && *env ? std::atoll(env) : -1;
   try {
     while (true) {
       if (s.max_steps > 0 && since_start() >= s.max_steps) {
         progress.finish(since_start(), scene.clock.time, "max_steps reached");
         return StageOutcome::MaxSteps;
       }
+      if (k_interrupt_at >= 0 && since_start() == k_interrupt_at) std::raise(SIGINT);
       if (interrupt_requested()) {
         write_state(resume_path(s.out), "resumable");
         throw Interrupted("at step " + std::to_string(scene.clock.step) +
@@ -58,6 +68,12 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
       if (k % s.csv_interval == 0) {
         check_finite(scene, s.max_speed);
         series.add_row(hooks.row(scene));
+        // Long runs: the CSV beside the output grows as the run goes (atomic rewrites).
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_csv > std::chrono::seconds(10)) {
+          series.write_csv(sibling_path(s.out, "", ".csv"));
+          last_csv = now;
+        }
       }
       if (k % s.check_interval == 0) {
         check_finite(scene, s.max_speed);

@@ -48,8 +48,13 @@ struct InjectState {
 } // namespace
 
 int main(int argc, char** argv) {
-  StageSpec spec{"gouge-inject", "Pore-pressure-step creep test on a sheared layer (DEM-PFV)",
-                 true, true, true, true, {}};
+  StageSpec spec{"gouge-inject",
+                 "Pore-pressure-step creep test on a sheared layer (DEM-PFV)",
+                 true,
+                 true,
+                 true,
+                 true,
+                 {}};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {"shear"}, "inject");
     const SceneConfig& cfg = in.config;
@@ -68,7 +73,8 @@ int main(int argc, char** argv) {
     InjectState st(scene);
     if (!o.resume) {
       // Rotations are accumulated from the injection start (SI §2.2).
-      for (auto& r : scene.particles.rotation) r.setZero();
+      for (auto& r : scene.particles.rotation)
+        r.setZero();
       scene.state.erase("fluid");
       st.v.assign(9, 0.0);
       st.start_step() = double(scene.clock.step);
@@ -151,17 +157,31 @@ int main(int argc, char** argv) {
       st.row_slip() = s.plates[kTop].position.x();
       st.row_time() = s.clock.time;
       const auto ps = fluid->pressure_stats();
-      return std::vector<double>{double(s.clock.step), s.clock.time, imposed(s), ps.mean, ps.max,
-                                 ps.min, sigma, effective, tau,
-                                 effective > 0 ? tau / effective : 0, slip, last_velocity,
-                                 ob.porosity_gap, ob.gap, double(ob.contacts + ob.plate_contacts),
-                                 double(ob.sliding), ob.kinetic_energy, fluid->timings().solve};
+      return std::vector<double>{double(s.clock.step),
+                                 s.clock.time,
+                                 imposed(s),
+                                 ps.mean,
+                                 ps.max,
+                                 ps.min,
+                                 sigma,
+                                 effective,
+                                 tau,
+                                 effective > 0 ? tau / effective : 0,
+                                 slip,
+                                 last_velocity,
+                                 ob.porosity_gap,
+                                 ob.gap,
+                                 double(ob.contacts + ob.plate_contacts),
+                                 double(ob.sliding),
+                                 ob.kinetic_energy,
+                                 fluid->timings().solve};
     };
     std::size_t next_snapshot = 0;
     std::vector<double> snap_p = ip.snapshot_pressures;
     std::sort(snap_p.begin(), snap_p.end());
     // Skip the creep snapshots a resumed run already wrote (the start one is first).
-    next_snapshot = std::min<std::size_t>(snap_p.size(), std::size_t(std::max(0.0, st.snapshots() - 1)));
+    next_snapshot =
+        std::min<std::size_t>(snap_p.size(), std::size_t(std::max(0.0, st.snapshots() - 1)));
     auto each_step = [&](Scene& s) {
       plate_means.accumulate(s);
       const std::int64_t k = s.clock.step - start;
@@ -178,14 +198,18 @@ int main(int argc, char** argv) {
     };
     auto done = [&](const Scene& s) {
       const double p = imposed(s);
-      if (st.fired() == 0 && p > 0 && last_velocity > ip.rupture_slip_velocity) {
+      // Armed once the first pressure level is over (the start of the test, where the plate
+      // leaves its shear velocity for the servo's, is not a rupture).
+      const bool armed = s.clock.step - start >= ip.steps_per_pressure_step;
+      if (st.fired() == 0 && armed && last_velocity > ip.rupture_slip_velocity) {
         st.fired() = 1;
         st.critical_pressure() = p;
         st.trigger_slip() = s.plates[kTop].position.x();
         snapshot("rupture");
         if (!o.quiet)
-          std::fprintf(stderr, "[inject] rupture trigger at step %lld: imposed P = %.4g Pa, slip "
-                               "velocity %.3g m/s\n",
+          std::fprintf(stderr,
+                       "[inject] rupture trigger at step %lld: imposed P = %.4g Pa, slip "
+                       "velocity %.3g m/s\n",
                        static_cast<long long>(s.clock.step), p, last_velocity);
       }
       if (st.fired() != 0)
@@ -215,7 +239,8 @@ int main(int argc, char** argv) {
     const std::int64_t step0 = scene.clock.step;
     const StageOutcome outcome =
         run_stage_loop(sim, series, ls, info, {row, done, status, each_step});
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = scene.clock.step - step0;
 
     if (st.fired() != 0) info.results["critical_pressure"] = st.critical_pressure();
@@ -223,7 +248,8 @@ int main(int argc, char** argv) {
     info.results["slip"] = scene.plates[kTop].position.x() - st.start_slip();
     info.results["dt"] = scene.clock.dt;
     std::string files;
-    for (const auto& f : snapshot_files) files += (files.empty() ? "" : ";") + f;
+    for (const auto& f : snapshot_files)
+      files += (files.empty() ? "" : ";") + f;
     info.labels["snapshots_this_run"] = files;
     sim.save_state();
     series.save(scene);

@@ -1,0 +1,111 @@
+// Interruption and resume (DESIGN.md §4, issue 6): SIGINT during a stage writes a
+// resumable checkpoint and exits 130; --resume continues it, and the result is
+// bit-identical to an uninterrupted run. The interrupt is sent by the process to itself
+// at a chosen step (GOUGE_TEST_INTERRUPT_STEP), through the real signal handler.
+#include "io/checkpoint.hpp"
+#include "scene_compare.hpp"
+#include "stage_runner.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace gouge;
+using namespace gouge::testing;
+
+namespace {
+const std::string kConfig = source_path("configs/test_small.toml");
+
+struct Chain {
+  std::filesystem::path dir;
+  std::string generate, compact, shear;
+};
+
+/// generate -> compact -> a short fast shear, once for this test program.
+const Chain& chain() {
+  static Chain c = [] {
+    Chain c;
+    c.dir = scratch_dir("resume-chain");
+    c.generate = (c.dir / "generate.h5").string();
+    c.compact = (c.dir / "compact.h5").string();
+    c.shear = (c.dir / "shear.h5").string();
+    const std::string cfg = "--config " + kConfig + " --quiet ";
+    EXPECT_EQ(run_program("generate", cfg + "--out " + c.generate, c.dir).exit_code, 0);
+    EXPECT_EQ(
+        run_program("compact", cfg + "--in " + c.generate + " --out " + c.compact, c.dir).exit_code,
+        0);
+    const RunResult r = run_program("shear",
+                                    cfg + "--in " + c.compact + " --out " + c.shear +
+                                        " --set shear.velocity=0.2 --set plate_servo.gain=10 "
+                                        "--set shear.min_strain=0.1 --set shear.steady_band=0.2",
+                                    c.dir);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return c;
+  }();
+  return c;
+}
+
+/// The CSV's cells, less the columns that hold wall-clock times (they are measurements of
+/// the machine, not of the simulation).
+std::vector<std::vector<std::string>> csv_without_wall_times(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::vector<std::string>> rows;
+  std::vector<bool> keep;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells, kept;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');)
+      cells.push_back(c);
+    if (keep.empty())
+      for (const auto& c : cells)
+        keep.push_back(c.find("_time [s]") == std::string::npos);
+    for (std::size_t k = 0; k < cells.size() && k < keep.size(); ++k)
+      if (keep[k]) kept.push_back(cells[k]);
+    rows.push_back(kept);
+  }
+  return rows;
+}
+
+/// Runs `stage` once straight through and once interrupted before step `at` and
+/// resumed; the two final checkpoints and CSVs must agree to the bit.
+void expect_resume_exact(const std::string& stage, const std::string& in, const std::string& extra,
+                         int at) {
+  const auto dir = scratch_dir("resume-" + stage);
+  const std::string base = "--config " + kConfig + " --quiet --in " + in + " " + extra;
+  const auto whole = (dir / "whole.h5").string(), parts = (dir / "parts.h5").string();
+  ASSERT_EQ(run_program(stage, base + " --out " + whole, dir).exit_code, 0);
+  setenv("GOUGE_TEST_INTERRUPT_STEP", std::to_string(at).c_str(), 1);
+  const RunResult first = run_program(stage, base + " --out " + parts, dir);
+  unsetenv("GOUGE_TEST_INTERRUPT_STEP");
+  ASSERT_EQ(first.exit_code, 130) << first.output;
+  EXPECT_NE(first.output.find("--resume"), std::string::npos) << first.output;
+  ASSERT_TRUE(std::filesystem::exists(dir / "parts-resume.h5"));
+  EXPECT_FALSE(std::filesystem::exists(parts)) << "an interrupted run writes no final output";
+  const RunResult second = run_program(stage, base + " --out " + parts + " --resume", dir);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "parts-resume.h5")) << "removed once finished";
+  CheckpointInfo a, b;
+  expect_same_state(read_checkpoint(whole, &a, {}), read_checkpoint(parts, &b, {}));
+  for (const auto& [key, value] : a.results)
+    EXPECT_EQ(b.results.at(key), value) << key;
+  EXPECT_EQ(csv_without_wall_times(dir / "whole.csv"), csv_without_wall_times(dir / "parts.csv"))
+      << "time series differ";
+}
+} // namespace
+
+TEST(Resume, CompactIsBitIdentical) {
+  expect_resume_exact("compact", chain().generate, "--set compact.max_steps=3000", 1700);
+}
+
+TEST(Resume, ShearIsBitIdentical) {
+  expect_resume_exact("shear", chain().compact,
+                      "--set shear.max_steps=3000 --set shear.velocity=0.2", 1234);
+}
+
+// Across a pressure step (every 1000 steps here) and a remesh of the pore network
+// (remesh_interval 1000): interrupted at 1500, the resumed run crosses the step and
+// remesh at 2000 with the restored fluid state and servo integral.
+TEST(Resume, InjectIsBitIdenticalAcrossPressureStepAndRemesh) {
+  expect_resume_exact("inject", chain().shear,
+                      "--set inject.max_steps=2600 --set inject.steps_per_pressure_step=1000 "
+                      "--set inject.pressure_step=2e5 --set fluid.remesh_interval=1000",
+                      1500);
+}
