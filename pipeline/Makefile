@@ -50,21 +50,32 @@ build: deps
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$$(nproc) --timeout 900
 
-# --- stamps: one file per stage holding its config sections in normal form; rewritten
-# only when they change, so an edit to [inject] does not rerun shear.
+# --- stamps: one file per stage holding its config sections in normal form, rewritten
+# only when they change, so an edit to [inject] does not rerun shear. They are refreshed
+# while the Makefile is read (so `make -n` shows the true plan), once the tools exist.
 comma := ,
 space := $(empty) $(empty)
+STAGES := generate compact shear inject post
 SECTIONS_generate := sample
 SECTIONS_compact  := sample material time plate_servo output compact post
 SECTIONS_shear    := material time plate_servo output compact shear post
 SECTIONS_inject   := material time plate_servo output compact fluid shear_stress_servo inject post
+SECTIONS_post     := material post
 STAMP = $(RUN)/.sections-$(1)
-define section_stamp
-$(RUN)/.sections-$(1): FORCE | build $(RUN)
-	@$(BIN)/gouge-config $(FLAGS) --sections $(subst $(space),$(comma),$(strip $(SECTIONS_$(1)))) > $$@.new
-	@cmp -s $$@.new $$@ && rm $$@.new || mv $$@.new $$@
-endef
-$(foreach s,generate compact shear inject,$(eval $(call section_stamp,$(s))))
+section_list = $(subst $(space),$(comma),$(strip $(SECTIONS_$(1))))
+refresh_stamp = { $(BIN)/gouge-config $(FLAGS) --sections $(call section_list,$(1)) > $(call STAMP,$(1)).new \
+  || { rm -f $(call STAMP,$(1)).new; false; }; } && { cmp -s $(call STAMP,$(1)).new $(call STAMP,$(1)) && rm $(call STAMP,$(1)).new || mv $(call STAMP,$(1)).new $(call STAMP,$(1)); }
+ifneq ($(wildcard $(BIN)/gouge-config),)
+ifneq ($(filter-out deps bench-deps build test clean-run,$(or $(MAKECMDGOALS),all)),)
+STAMP_STATUS := $(shell mkdir -p $(RUN) && { $(foreach s,$(STAGES),$(call refresh_stamp,$(s)) &&) true; } 2>&1 || echo FAILED)
+ifneq ($(findstring FAILED,$(STAMP_STATUS)),)
+$(error $(filter-out FAILED,$(STAMP_STATUS)))
+endif
+endif
+endif
+# On a fresh clone the tools are built first; then the stamps are made here.
+$(RUN)/.sections-%: | build $(RUN)
+	@$(call refresh_stamp,$*)
 
 $(RUN):
 	@mkdir -p $@
@@ -87,8 +98,6 @@ $(RUN)/shear.h5: $(RUN)/compact.h5 $(call STAMP,shear) $(BIN)/gouge-shear
 $(RUN)/inject.h5: $(RUN)/shear.h5 $(call STAMP,inject) $(BIN)/gouge-inject
 	$(BIN)/gouge-inject $(FLAGS) --in $< --out $@
 
-SECTIONS_post := material post
-$(eval $(call section_stamp,post))
 $(RUN)/post/.done: $(RUN)/inject.h5 $(call STAMP,post) $(BIN)/gouge-post
 	$(BIN)/gouge-post $(FLAGS) --in $< --out $(RUN)/post
 	@touch $@

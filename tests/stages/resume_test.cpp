@@ -19,27 +19,27 @@ struct Chain {
   std::string generate, compact, shear;
 };
 
-/// generate -> compact -> a short fast shear, once for this test program.
-const Chain& chain() {
-  static Chain c = [] {
-    Chain c;
-    c.dir = scratch_dir("resume-chain");
-    c.generate = (c.dir / "generate.h5").string();
-    c.compact = (c.dir / "compact.h5").string();
-    c.shear = (c.dir / "shear.h5").string();
-    const std::string cfg = "--config " + kConfig + " --quiet ";
-    EXPECT_EQ(run_program("generate", cfg + "--out " + c.generate, c.dir).exit_code, 0);
-    EXPECT_EQ(
-        run_program("compact", cfg + "--in " + c.generate + " --out " + c.compact, c.dir).exit_code,
-        0);
-    const RunResult r = run_program("shear",
-                                    cfg + "--in " + c.compact + " --out " + c.shear +
-                                        " --set shear.velocity=0.2 --set plate_servo.gain=10 "
-                                        "--set shear.min_strain=0.1 --set shear.steady_band=0.2",
-                                    c.dir);
-    EXPECT_EQ(r.exit_code, 0) << r.output;
-    return c;
-  }();
+/// generate -> compact -> a short fast shear, as far as `upto` needs, in this process's
+/// own folder.
+Chain chain(const std::string& upto) {
+  Chain c;
+  c.dir = scratch_dir("resume-chain");
+  c.generate = (c.dir / "generate.h5").string();
+  c.compact = (c.dir / "compact.h5").string();
+  c.shear = (c.dir / "shear.h5").string();
+  const std::string cfg = "--config " + kConfig + " --quiet ";
+  EXPECT_EQ(run_program("generate", cfg + "--out " + c.generate, c.dir).exit_code, 0);
+  if (upto == "generate") return c;
+  EXPECT_EQ(
+      run_program("compact", cfg + "--in " + c.generate + " --out " + c.compact, c.dir).exit_code,
+      0);
+  if (upto == "compact") return c;
+  const RunResult r = run_program("shear",
+                                  cfg + "--in " + c.compact + " --out " + c.shear +
+                                      " --set shear.velocity=0.2 --set plate_servo.gain=10 "
+                                      "--set shear.min_strain=0.1 --set shear.steady_band=0.2",
+                                  c.dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   return c;
 }
 
@@ -92,11 +92,11 @@ void expect_resume_exact(const std::string& stage, const std::string& in, const 
 } // namespace
 
 TEST(Resume, CompactIsBitIdentical) {
-  expect_resume_exact("compact", chain().generate, "--set compact.max_steps=3000", 1700);
+  expect_resume_exact("compact", chain("generate").generate, "--set compact.max_steps=3000", 1700);
 }
 
 TEST(Resume, ShearIsBitIdentical) {
-  expect_resume_exact("shear", chain().compact,
+  expect_resume_exact("shear", chain("compact").compact,
                       "--set shear.max_steps=3000 --set shear.velocity=0.2", 1234);
 }
 
@@ -104,7 +104,7 @@ TEST(Resume, ShearIsBitIdentical) {
 // (remesh_interval 1000): interrupted at 1500, the resumed run crosses the step and
 // remesh at 2000 with the restored fluid state and servo integral.
 TEST(Resume, InjectIsBitIdenticalAcrossPressureStepAndRemesh) {
-  expect_resume_exact("inject", chain().shear,
+  expect_resume_exact("inject", chain("shear").shear,
                       "--set inject.max_steps=2600 --set inject.steps_per_pressure_step=1000 "
                       "--set inject.pressure_step=2e5 --set fluid.remesh_interval=1000",
                       1500);

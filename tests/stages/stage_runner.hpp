@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace gouge::testing {
 
@@ -18,9 +19,11 @@ inline std::string source_path(const std::string& rel) {
   return std::string(GOUGE_SOURCE_DIR) + "/" + rel;
 }
 
-/// A fresh folder under the test temp dir, removed first if it exists.
+/// A fresh folder under the test temp dir, removed first if it exists. The process id is
+/// part of the name: ctest runs each test in its own process, side by side.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("gouge-test-" + name);
+  auto d = std::filesystem::temp_directory_path() /
+           ("gouge-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
