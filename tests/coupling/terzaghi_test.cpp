@@ -69,7 +69,7 @@
 #include "io/checkpoint.hpp"
 #include "pfv/permeability.hpp"
 #include "pfv/pfv_effect.hpp"
-#include "stage_runner.hpp"
+#include "../support/stage_runner.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // gouge-permeability as a user runs it on a checkpoint.
-#include "../stages/stage_runner.hpp"
+#include "../support/stage_runner.hpp"
 #include "io/checkpoint.hpp"
 #include "packings.hpp"
 #include "pfv/permeability.hpp"

@@ -2,6 +2,7 @@
 // makes a small compacted checkpoint (configs/test_small.toml: 300 spheres).
 #pragma once
 
+#include "../support/stage_runner.hpp"
 #include "io/checkpoint.hpp"
 
 #include <cstdlib>
@@ -14,14 +15,9 @@
 
 namespace gouge::post_test {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output; ///< stdout + stderr
-};
-
-inline std::string source_path(const std::string& rel) {
-  return std::string(GOUGE_SOURCE_DIR) + "/" + rel;
-}
+using gouge::testing::RunResult;
+using gouge::testing::run_program;
+using gouge::testing::source_path;
 inline const std::string kConfig = source_path("configs/test_small.toml");
 
 /// A fresh folder for the running test.
@@ -33,22 +29,6 @@ inline std::filesystem::path scratch_dir() {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
-}
-
-/// Runs `gouge-<program> <args>` and captures its output.
-inline RunResult run_program(const std::string& program, const std::string& args,
-                             const std::filesystem::path& dir) {
-  const auto log = dir / (program + ".log");
-  const std::string cmd = std::string(GOUGE_BIN_DIR) + "/gouge-" + program + " " + args + " > " +
-                          log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.output = s.str();
-  return r;
 }
 
 /// generate + compact in dir; returns the compact checkpoint's path.

@@ -2,7 +2,7 @@
 // independent, and refuses bad input without writing anything.
 #include "io/checkpoint.hpp"
 #include "scene_compare.hpp"
-#include "stage_runner.hpp"
+#include "../support/stage_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <set>

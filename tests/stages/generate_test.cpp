@@ -1,7 +1,7 @@
 // gouge-generate on the paper config: count, diameter range, a uniform law, no overlaps.
 #include "core/scene.hpp"
 #include "io/checkpoint.hpp"
-#include "stage_runner.hpp"
+#include "../support/stage_runner.hpp"
 
 #include <algorithm>
 #include <gtest/gtest.h>

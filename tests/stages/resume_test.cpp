@@ -4,7 +4,7 @@
 // at a chosen step (GOUGE_TEST_INTERRUPT_STEP), through the real signal handler.
 #include "io/checkpoint.hpp"
 #include "scene_compare.hpp"
-#include "stage_runner.hpp"
+#include "../support/stage_runner.hpp"
 
 #include <gtest/gtest.h>
 

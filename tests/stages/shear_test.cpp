@@ -3,7 +3,7 @@
 #include "io/checkpoint.hpp"
 #include "io/time_series.hpp"
 #include "scene_compare.hpp"
-#include "stage_runner.hpp"
+#include "../support/stage_runner.hpp"
 
 #include <fstream>
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
-// Runs the stage programs from build/bin in a scratch folder, as a user would
-// (a copy of tests/stages/stage_runner.hpp: each test folder builds on its own).
+// Runs the stage programs from build/bin in a scratch folder, as a user would. Shared by
+// the test folders (tests/support has no sources, so it builds no test program).
 #pragma once
 
 #include <cstdlib>
@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace gouge::testing {
 
@@ -19,9 +20,11 @@ inline std::string source_path(const std::string& rel) {
   return std::string(GOUGE_SOURCE_DIR) + "/" + rel;
 }
 
-/// A fresh folder under the test temp dir, removed first if it exists.
+/// A fresh folder under the test temp dir, removed first if it exists. The process id is
+/// part of the name: ctest runs each test in its own process, side by side.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("gouge-test-" + name);
+  auto d = std::filesystem::temp_directory_path() /
+           ("gouge-test-" + name + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
