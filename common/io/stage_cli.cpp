@@ -5,6 +5,8 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <dlfcn.h>
 #include <filesystem>
 #include <fstream>
 #include <omp.h>
@@ -15,6 +17,18 @@ namespace {
 std::atomic<bool> g_interrupt{false};
 extern "C" void on_signal(int) {
   g_interrupt.store(true);
+}
+} // namespace
+
+namespace {
+/// One BLAS thread unless the user set OPENBLAS_NUM_THREADS: the per-step pressure solves
+/// are small, and OpenBLAS threads on top of OpenMP's made them ~10x slower on 2 cores.
+/// Looked up at run time, so nothing links against a particular BLAS.
+void limit_blas_threads() {
+  if (std::getenv("OPENBLAS_NUM_THREADS")) return;
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
 }
 } // namespace
 
@@ -69,6 +83,7 @@ int run_stage(int argc, char** argv, const StageSpec& spec,
     return kExitUserError;
   }
   if (o.threads > 0) omp_set_num_threads(o.threads);
+  limit_blas_threads();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
