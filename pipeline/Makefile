@@ -27,7 +27,7 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade
 
-.PHONY: all deps bench-deps build test generate compact shear inject post clean-run FORCE
+.PHONY: all deps bench-deps build test generate compact shear inject post clean-run
 all: post
 
 deps:
@@ -107,4 +107,3 @@ $(BIN)/%: | build ;
 clean-run:
 	rm -rf $(RUN)
 
-FORCE:

@@ -32,11 +32,10 @@ struct ContactKinematics {
   Vec3 spin_sum;          ///< rad/s, ω_i + ω_j (for the twist of the frame)
 };
 
-/// Forces of one contact on j (a plate for plate contacts) and the lever arms.
+/// Forces of one contact on j (a plate for plate contacts).
 struct ContactResult {
   Vec3 force = Vec3::Zero();      ///< N, total force on j; i receives −force
-  Vec3 moment_dir = Vec3::Zero(); ///< n × F_t; torque on i is −arm_i · this, on j −arm_j · this
-  double arm_i = 0, arm_j = 0;    ///< m, distance from each centre to the contact point
+  Vec3 moment_dir = Vec3::Zero(); ///< n × F_t; torque on a body is −(its lever arm) · this
   bool sliding = false;
 };
 
