@@ -30,6 +30,22 @@ std::int64_t stage_start(Scene& scene, const std::string& stage, bool resuming) 
 }
 } // namespace
 
+StageLoopSettings stage_loop_settings(const std::string& stage, const StageOptions& o,
+                                      const OutputParams& output, std::int64_t max_steps,
+                                      std::int64_t checkpoint_every, std::int64_t check_interval) {
+  StageLoopSettings ls;
+  ls.stage = stage;
+  ls.out = o.out;
+  ls.max_steps = max_steps;
+  ls.csv_interval = output.csv_interval;
+  ls.check_interval = check_interval > 0 ? check_interval : output.csv_interval;
+  ls.checkpoint_every = checkpoint_every;
+  ls.quiet = o.quiet;
+  ls.resuming = o.resume;
+  ls.progress_interval = output.progress_interval;
+  return ls;
+}
+
 StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoopSettings& s,
                             const CheckpointInfo& info, const StageHooks& hooks) {
   Scene& scene = sim.scene();

@@ -5,8 +5,10 @@
 // (diagnostic checkpoint beside the output, exit 2).
 #pragma once
 
+#include "config/scene_config.hpp"
 #include "effects/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "io/stage_cli.hpp"
 #include "io/time_series.hpp"
 
 #include <functional>
@@ -26,6 +28,13 @@ struct StageLoopSettings {
   double progress_interval = 2.0; ///< s of wall time
   bool resuming = false;          ///< continue a run from its resumable checkpoint
 };
+
+/// The settings of a stage's loop from the flags and [output]; check_interval 0 = the
+/// CSV interval.
+StageLoopSettings stage_loop_settings(const std::string& stage, const StageOptions& options,
+                                      const OutputParams& output, std::int64_t max_steps,
+                                      std::int64_t checkpoint_every,
+                                      std::int64_t check_interval = 0);
 
 enum class StageOutcome { Done, MaxSteps };
 

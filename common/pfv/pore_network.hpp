@@ -67,6 +67,16 @@ struct MeshFrame {
   }
 };
 
+/// The frame of a scene's packing as it is now (positions as stored).
+inline MeshFrame mesh_frame_of(const Scene& scene) {
+  MeshFrame f;
+  f.position = scene.particles.position;
+  f.radius = scene.particles.radius;
+  f.cell_size = scene.cell.size;
+  f.plate_y = {scene.plates[kBottom].position.y(), scene.plates[kTop].position.y()};
+  return f;
+}
+
 /// The pore network: one entry per real cell and per throat.
 struct PoreNetwork {
   PoreTopology topology;

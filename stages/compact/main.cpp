@@ -75,15 +75,8 @@ int main(int argc, char** argv) {
                     ob.porosity_gap, ob.unbalanced_force);
       return std::string(b);
     };
-    StageLoopSettings ls;
-    ls.stage = "compact";
-    ls.out = o.out;
-    ls.max_steps = cp.max_steps;
-    ls.csv_interval = cfg.output.csv_interval;
-    ls.check_interval = cp.check_interval;
-    ls.quiet = o.quiet;
-    ls.resuming = o.resume;
-    ls.progress_interval = cfg.output.progress_interval;
+    const StageLoopSettings ls =
+        stage_loop_settings("compact", o, cfg.output, cp.max_steps, 0, cp.check_interval);
     CheckpointInfo info = output_info(cfg, "compact");
 
     const auto t0 = std::chrono::steady_clock::now();

@@ -224,16 +224,8 @@ int main(int argc, char** argv) {
                     s.plates[kTop].velocity.x());
       return std::string(b);
     };
-    StageLoopSettings ls;
-    ls.stage = "inject";
-    ls.out = o.out;
-    ls.max_steps = ip.max_steps;
-    ls.csv_interval = cfg.output.csv_interval;
-    ls.check_interval = cfg.output.csv_interval;
-    ls.checkpoint_every = ip.checkpoint_every;
-    ls.quiet = o.quiet;
-    ls.resuming = o.resume;
-    ls.progress_interval = cfg.output.progress_interval;
+    const StageLoopSettings ls =
+        stage_loop_settings("inject", o, cfg.output, ip.max_steps, ip.checkpoint_every);
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t step0 = scene.clock.step;

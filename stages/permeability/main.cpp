@@ -40,11 +40,7 @@ int main(int argc, char** argv) {
     }
     prepare_output_path(csv, o.in, false);
 
-    pfv::MeshFrame frame;
-    frame.position = scene.particles.position;
-    frame.radius = scene.particles.radius;
-    frame.cell_size = scene.cell.size;
-    frame.plate_y = {scene.plates[kBottom].position.y(), scene.plates[kTop].position.y()};
+    pfv::MeshFrame frame = pfv::mesh_frame_of(scene);
     pfv::NetworkOptions opt;
     opt.viscosity = cfg.fluid.viscosity;
     opt.min_fluid_fraction = cfg.fluid.min_fluid_fraction;

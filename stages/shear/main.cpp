@@ -122,16 +122,8 @@ int main(int argc, char** argv) {
                     ob.normal_stress);
       return std::string(b);
     };
-    StageLoopSettings ls;
-    ls.stage = "shear";
-    ls.out = o.out;
-    ls.max_steps = sp.max_steps;
-    ls.csv_interval = cfg.output.csv_interval;
-    ls.check_interval = cfg.output.csv_interval;
-    ls.checkpoint_every = sp.checkpoint_every;
-    ls.quiet = o.quiet;
-    ls.resuming = o.resume;
-    ls.progress_interval = cfg.output.progress_interval;
+    const StageLoopSettings ls =
+        stage_loop_settings("shear", o, cfg.output, sp.max_steps, sp.checkpoint_every);
     CheckpointInfo info = output_info(cfg, "shear");
 
     const auto t0 = std::chrono::steady_clock::now();

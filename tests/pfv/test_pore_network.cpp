@@ -12,12 +12,7 @@ namespace gouge::pfv {
 namespace {
 
 MeshFrame frame_of(const Scene& s) {
-  MeshFrame f;
-  f.position = s.particles.position;
-  f.radius = s.particles.radius;
-  f.cell_size = s.cell.size;
-  f.plate_y = {s.plates[kBottom].position.y(), s.plates[kTop].position.y()};
-  return f;
+  return mesh_frame_of(s);
 }
 
 // Each periodic family of cells is kept once, and the tetrahedra plus the
