@@ -1,4 +1,5 @@
 #include "io/pore_pressure_vtu.hpp"
+#include "io/vtk_write.hpp"
 
 #include "core/errors.hpp"
 
@@ -89,9 +90,7 @@ void write_pore_pressure_vtu(const std::string& path, const pfv::PoreNetwork& ne
     std::filesystem::remove(tmp, ec);
     throw UserError(path + ": cannot write the pore pressure VTK file");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw UserError(path + ": cannot rename " + tmp + ": " + ec.message());
+  commit_temporary(tmp, path);
 }
 
 } // namespace gouge

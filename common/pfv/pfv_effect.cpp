@@ -31,12 +31,7 @@ NetworkOptions network_options(const FluidParams& p) {
 
 /// The packing as it is now, positions wrapped as the scene keeps them.
 MeshFrame reference_frame(const Scene& scene) {
-  MeshFrame f;
-  f.position = scene.particles.position;
-  f.radius = scene.particles.radius;
-  f.cell_size = scene.cell.size;
-  f.plate_y = {scene.plates[kBottom].position.y(), scene.plates[kTop].position.y()};
-  return f;
+  return mesh_frame_of(scene);
 }
 
 StateArray real_array(std::vector<double> v, std::size_t columns = 1) {
