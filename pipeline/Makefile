@@ -25,9 +25,9 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
             libsuitesparse-dev libhdf5-dev libvtk9-dev libgtest-dev libtomlplusplus-dev \
             libcli11-dev libopenblas0-pthread
 # Only for the YADE side-by-side benchmarks.
-BENCH_PACKAGES := yade
+BENCH_PACKAGES := yade python3-h5py
 
-.PHONY: all deps bench-deps build test generate compact shear inject post clean-run
+.PHONY: all deps bench-deps build test generate compact shear inject post clean-run bench-yade
 all: post
 
 deps:
@@ -107,3 +107,15 @@ $(BIN)/%: | build ;
 clean-run:
 	rm -rf $(RUN)
 
+# --- YADE side-by-side benchmark (never part of `test` or CI): gouge's bench-dem_shear,
+# bench-pfv and gouge-inject against YADE 2023.02a (Debian's `yade`) on the same
+# checkpoint, one program at a time, printing the ratios. Slow on YADE's side (minutes).
+#   make -C pipeline bench-yade YADE_CHECKPOINT=runs/paper/shear.h5 [YADE_THREADS=1,2]
+YADE_CHECKPOINT ?= $(ROOT)/runs/paper/shear.h5
+YADE_CONFIG     ?= $(ROOT)/configs/paper.toml
+YADE_THREADS    ?= 1,2
+YADE_FLAGS      ?=
+root_path = $(abspath $(if $(filter /%,$(1)),$(1),$(ROOT)/$(1)))
+bench-yade: bench-deps build
+	/usr/bin/python3 $(ROOT)/tests/benchmarks/yade/compare.py $(call root_path,$(YADE_CHECKPOINT)) \
+	  --config $(call root_path,$(YADE_CONFIG)) --threads $(YADE_THREADS) --bin $(BIN) $(YADE_FLAGS)
