@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <omp.h>
 
 namespace gouge {
 
@@ -56,9 +57,16 @@ void ContactEffect::rebuild(Scene& scene) {
   }
   scene.contacts.swap(next);
   results_.assign(pairs_.size(), JSideResult{});
+  const auto& radius = scene.particles.radius;
+  const double E = params_.law.contact_modulus;
+  normal_stiffness_.resize(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const double ri = radius[pairs_[k].first];
+    normal_stiffness_[k] =
+        normal_stiffness(E, ri, pairs_[k].second >= 0 ? radius[pairs_[k].second] : ri);
+  }
 
   // Contacts are sorted by i: first_contact_[i] .. first_contact_[i + 1] are i's own.
-  // gather_entries_ lists, per particle j, the particle contacts (i, j) in list order.
   const std::size_t n = scene.particles.size();
   first_contact_.assign(n + 1, 0);
   gather_offsets_.assign(n + 1, 0);
@@ -74,58 +82,130 @@ void ContactEffect::rebuild(Scene& scene) {
     first_contact_[p + 1] += first_contact_[p];
     gather_offsets_[p + 1] += gather_offsets_[p];
   }
-  gather_entries_.resize(gather_offsets_[n]);
+  // Slots: per particle j its contacts (i, j) in list order, then the plate contacts.
+  result_slot_.resize(pairs_.size());
   std::vector<std::int32_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
+  std::int32_t plate_slot = gather_offsets_[n];
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    if (pairs_[k].second >= 0)
-      gather_entries_[fill[pairs_[k].second]++] = static_cast<std::int32_t>(k);
+    result_slot_[k] = pairs_[k].second >= 0 ? fill[pairs_[k].second]++ : plate_slot++;
 }
 
 void ContactEffect::add_forces(Scene& scene) {
   const double t0 = now();
   auto& P = scene.particles;
   auto& contacts = scene.contacts;
-  const double E = params_.law.contact_modulus;
   const double ratio = params_.law.stiffness_ratio;
   const double dt = scene.clock.dt;
   const double tan_phi = tan_phi_;
-  const Vec3 inverse_size = scene.cell.inverse_size();
+  const Vec3 inverse_size = scene.cell.inverse_size(), cell_size = scene.cell.size;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
 
-  // Pass 1, per particle i over its own contacts (i, j > i) in list order: the law, the
-  // reaction on i summed at once, the action on j stored for pass 2.
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const double ri = P.radius[i];
-    const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.angular_velocity[i];
+  // Pass 1, per thread over a fixed range of particles i and their own contacts (i, j > i)
+  // in list order: the law, the reaction on i summed in list order, the action on j stored
+  // for pass 2. The touching particle pairs go through the law in batches (see
+  // ContactBatch); plate contacts, few, one at a time. Each particle's sums are formed in
+  // the same order whatever the range it falls in, so the thread count changes nothing.
+  const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
+  bodies_.resize(P.size());
+#pragma omp parallel num_threads(team)
+  {
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t p = 0; p < n; ++p) {
+      const Vec3& x = P.position[p];
+      bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
+    }
+    const std::ptrdiff_t i_begin = n * omp_get_thread_num() / omp_get_num_threads();
+    const std::ptrdiff_t i_end = n * (omp_get_thread_num() + 1) / omp_get_num_threads();
+    ContactBatch batch;
+    // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
+    std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
+    int order_size = 0;
+    struct PlateResult {
+      Vec3 force, arm_moment;
+    } plate_result[ContactBatch::capacity];
+    int plate_size = 0;
+    // Running sums for particle `owner` (the reaction of its contacts so far).
+    std::ptrdiff_t owner = i_begin;
     Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    for (std::int32_t k = first_contact_[i]; k < first_contact_[i + 1]; ++k) {
+    auto finish_particles_before = [&](std::ptrdiff_t i) {
+      for (; owner < i; ++owner) {
+        P.force[owner] += fi;
+        P.torque[owner] += ti;
+        fi.setZero();
+        ti.setZero();
+      }
+    };
+    auto flush = [&] {
+      if (batch.size % 2) batch.pad_lane(batch.size);
+      batch.size += batch.size % 2;
+      update_contact_batch(batch, ratio, tan_phi, dt);
+      for (int e = 0; e < order_size; ++e) {
+        const std::int32_t k = order_k[e];
+        finish_particles_before(contacts[k].i);
+        const int l = order_lane[e];
+        if (l < 0) {
+          const PlateResult& r = plate_result[-1 - l];
+          fi -= r.force;
+          ti -= r.arm_moment;
+          continue;
+        }
+        Contact& c = contacts[k];
+        c.touching = true;
+        c.normal = Vec3(batch.nx[l], batch.ny[l], batch.nz[l]);
+        c.normal_force = batch.fn[l];
+        c.shear_force = Vec3(batch.sx[l], batch.sy[l], batch.sz[l]);
+        const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
+        fi -= force;
+        ti -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
+        JSideResult& r = results_[result_slot_[k]];
+        r.force = force;
+        r.torque = Vec3(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+      }
+      batch.size = order_size = plate_size = 0;
+    };
+
+    const std::int32_t k_end = first_contact_[i_end];
+    for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
       Contact& c = contacts[k];
-      JSideResult& r = results_[k];
-      ContactKinematics kin;
-      double kn, arm_i, arm_j;
+      const int i = c.i;
+      const BodyState& bi = bodies_[i];
+      const double ri = bi.radius;
+      const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
       if (c.j >= 0) {
         const int j = c.j;
-        const double rj = P.radius[j];
-        const Vec3 d = scene.cell.shortest(P.position[j] - xi, inverse_size);
-        const double dist2 = d.squaredNorm();
+        const BodyState& bj = bodies_[j];
+        const double rj = bj.radius;
+        // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
+        // z separately and reloads them as a pair, a store-forwarding stall per pair.
+        double dx = bj.x - xi.x(), dz = bj.z - xi.z();
+        const double dy = bj.y - xi.y();
+        dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
+        dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
+        const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
         const double reach = ri + rj;
         if (dist2 >= reach * reach) {
           if (c.touching) { // contact lost: no force, no history (new pairs start at 0)
             c = Contact{c.i, c.j};
-            r = JSideResult{};
+            results_[result_slot_[k]] = JSideResult{};
           }
           continue;
         }
-        const double dist = std::sqrt(dist2);
-        kin.overlap = reach - dist;
-        kin.normal = d * (1.0 / dist);
-        arm_i = ri - 0.5 * kin.overlap;
-        arm_j = rj - 0.5 * kin.overlap;
-        const Vec3 wj = P.angular_velocity[j];
-        kin.relative_velocity = (P.velocity[j] - vi) - (arm_j * wj + arm_i * wi).cross(kin.normal);
-        kin.spin_sum = wi + wj;
-        kn = normal_stiffness(E, ri, rj);
+        const int l = batch.size++;
+        batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
+        batch.dist2[l] = dist2;
+        batch.reach[l] = reach;
+        batch.ri[l] = ri, batch.rj[l] = rj;
+        batch.kn[l] = normal_stiffness_[k];
+        const Vec3 dv = bj.velocity - vi, wj = bj.spin;
+        batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
+        batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+        batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+        batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
+        batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
+        batch.osz[l] = c.shear_force.z();
+        batch.touching[l] = c.touching ? 1 : 0;
+        order_k[order_size] = k;
+        order_lane[order_size++] = l;
       } else {
         const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
         const double face = scene.plates[plate].position.y();
@@ -133,26 +213,30 @@ void ContactEffect::add_forces(Scene& scene) {
         if (gap >= ri) {
           if (c.touching) {
             c = Contact{c.i, c.j};
-            r = JSideResult{};
+            results_[result_slot_[k]] = JSideResult{};
           }
           continue;
         }
+        ContactKinematics kin;
         kin.overlap = ri - gap;
         kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
-        arm_i = ri - 0.5 * kin.overlap;
-        arm_j = 0;
+        const double arm_i = ri - 0.5 * kin.overlap;
+        const double arm_j = 0;
         kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
         kin.spin_sum = wi;
-        kn = normal_stiffness(E, ri, ri);
+        const ContactResult res = update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
+        JSideResult& r = results_[result_slot_[k]];
+        r.force = res.force;
+        r.torque = -arm_j * res.moment_dir;
+        plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
+        order_k[order_size] = k;
+        order_lane[order_size++] = -1 - plate_size++;
       }
-      const ContactResult res = update_contact(c, kin, kn, ratio, tan_phi, dt);
-      fi -= res.force;
-      ti -= arm_i * res.moment_dir;
-      r.force = res.force;
-      r.torque = -arm_j * res.moment_dir;
+      // Lanes and plate slots together never exceed the capacity.
+      if (order_size == ContactBatch::capacity) flush();
     }
-    P.force[i] += fi;
-    P.torque[i] += ti;
+    flush();
+    finish_particles_before(i_end);
   }
 
   const double t1 = now();
@@ -163,15 +247,16 @@ void ContactEffect::add_forces(Scene& scene) {
   for (std::ptrdiff_t j = 0; j < n; ++j) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
-      const JSideResult& r = results_[gather_entries_[e]];
+      const JSideResult& r = results_[e];
       f += r.force;
       t += r.torque;
     }
     P.force[j] += f;
     P.torque[j] += t;
   }
-  for (std::int32_t k : plate_contacts_)
-    scene.plates[contacts[k].j == kBottomPlateIndex ? kBottom : kTop].force += results_[k].force;
+  for (std::size_t p = 0; p < plate_contacts_.size(); ++p)
+    scene.plates[contacts[plate_contacts_[p]].j == kBottomPlateIndex ? kBottom : kTop].force +=
+        results_[gather_offsets_[n] + p].force;
   timings_.gather += now() - t1;
 }
 

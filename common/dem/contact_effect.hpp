@@ -50,10 +50,25 @@ private:
     Vec3 force = Vec3::Zero();  ///< N
     Vec3 torque = Vec3::Zero(); ///< N m (zero for a plate)
   };
+  /// Stored in gather order, so pass 2 reads them in sequence (the scattered side is the
+  /// write in pass 1, which does not stall): first the particle contacts grouped by j
+  /// (slots gather_offsets_[j] .. gather_offsets_[j + 1]), then the plate contacts in the
+  /// order of plate_contacts_. result_slot_[k] is contact k's slot.
   std::vector<JSideResult> results_;
+  std::vector<std::int32_t> result_slot_;
+  /// Per particle, what the law reads of it, copied once per step: partner j's data in two
+  /// adjacent cache lines instead of four scattered arrays.
+  struct BodyState {
+    double x, y, z, radius; ///< m
+    Vec3 velocity;          ///< m/s
+    Vec3 spin;              ///< rad/s
+  };
+  std::vector<BodyState> bodies_;
+  /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
+  std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
-  /// Per particle j, the particle contacts (i, j), in list order.
-  std::vector<std::int32_t> gather_offsets_, gather_entries_;
+  /// Per particle j, where its particle contacts (i, j) start in results_.
+  std::vector<std::int32_t> gather_offsets_;
   std::vector<std::int32_t> plate_contacts_;
   ContactTimings timings_;
 };

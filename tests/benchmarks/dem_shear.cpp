@@ -1,9 +1,10 @@
 // bench-dem_shear: DEM step rate of the drained-shear scene.
-//   bench-dem_shear CHECKPOINT.h5 [CONFIG.toml] [STEPS]
+//   bench-dem_shear CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS]
 // Loads a compacted (or sheared) checkpoint, sets up the shear stage exactly as
 // gouge-shear does (glue, 30° friction, plate drive, servo), and times STEPS steps
-// with 1 and 2 threads after a warm-up. Prints steps/s, particle-steps/s and the share
-// of time in neighbour search, contact law, gather, integration and the servos.
+// after a warm-up for each thread count in THREADS (comma-separated, default "1,2"; a
+// single count lets perf stat measure one configuration). Prints steps/s, particle-steps/s and the
+// share of time in neighbour search, contact law, gather, integration and the servos.
 #include "config/scene_config.hpp"
 #include "dem/contact_effect.hpp"
 #include "dem/plate_glue.hpp"
@@ -14,19 +15,28 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <omp.h>
+#include <sstream>
+#include <vector>
 
 using namespace gouge;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS]\n", argv[0]);
     return 1;
   }
   try {
     const std::string config =
         argc > 2 ? argv[2] : std::string(GOUGE_SOURCE_DIR) + "/configs/paper.toml";
     const int steps = argc > 3 ? std::atoi(argv[3]) : 3000;
+    std::vector<int> thread_counts;
+    {
+      std::istringstream list(argc > 4 ? argv[4] : "1,2");
+      for (std::string item; std::getline(list, item, ',');)
+        if (std::atoi(item.c_str()) > 0) thread_counts.push_back(std::atoi(item.c_str()));
+    }
     const SceneConfig cfg = load_scene_config(config, {});
     CheckpointInfo info;
     Scene base = read_checkpoint(argv[1], &info, {"compact", "shear", "inject"});
@@ -36,7 +46,7 @@ int main(int argc, char** argv) {
     std::printf("bench-dem_shear: %zu particles from %s (stage %s), dt = %.3e s, %d steps\n",
                 base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, steps);
     double rate1 = 0;
-    for (int threads : {1, 2}) {
+    for (int threads : thread_counts) {
       omp_set_num_threads(threads);
       Scene scene = base;
       Simulation sim(scene, build_effects(cfg.shear.effects, stage_context(cfg, scene, "shear"),
@@ -47,19 +57,30 @@ int main(int argc, char** argv) {
       contacts->reset_timings();
       sim.reset_costs();
       const std::int64_t builds0 = contacts->neighbour_builds();
+      // Process CPU time too: on a shared machine it leaves out the time other programs
+      // held the core (for one thread, the steadier figure for comparing variants).
+      const auto cpu_now = [] {
+        timespec t;
+        clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+        return t.tv_sec + 1e-9 * t.tv_nsec;
+      };
+      const double cpu0 = cpu_now();
       const auto t0 = std::chrono::steady_clock::now();
       for (int k = 0; k < steps; ++k)
         sim.step();
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = cpu_now() - cpu0;
       const double rate = steps / wall;
       if (threads == 1) rate1 = rate;
       std::int64_t touching = 0;
       for (const auto& c : scene.contacts)
         touching += c.touching;
-      std::printf("threads %d: %.1f us/step, %.0f steps/s, %.3g particle-steps/s%s\n", threads,
-                  1e6 * wall / steps, rate, rate * scene.particles.size(),
-                  threads == 2
+      std::printf("threads %d: %.1f us/step (cpu %.1f us/step), %.0f steps/s, %.3g "
+                  "particle-steps/s%s\n",
+                  threads, 1e6 * wall / steps, 1e6 * cpu / steps, rate,
+                  rate * scene.particles.size(),
+                  threads > 1 && rate1 > 0
                       ? (" (speed-up " + std::to_string(rate / rate1).substr(0, 4) + ")").c_str()
                       : "");
       const auto& t = contacts->timings();
