@@ -1,14 +1,20 @@
 # One GoogleTest program per folder (tests/<dir>/*.cpp -> test_<dir>), so a
 # broken test in one area does not stop the others from building.
 include(GoogleTest)
+
+# tests/support: helpers several test folders share (packings, stage runner), one library.
+file(GLOB GOUGE_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(gouge_test_support STATIC ${GOUGE_TEST_SUPPORT_SOURCES})
+target_link_libraries(gouge_test_support PUBLIC gouge_common)
+target_include_directories(gouge_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 file(GLOB GOUGE_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${GOUGE_TEST_DIRS})
   get_filename_component(name ${dir} NAME)
-  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "benchmarks")
+  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "benchmarks" AND NOT name STREQUAL "support")
     file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(sources)
       add_executable(test_${name} ${sources})
-      target_link_libraries(test_${name} PRIVATE gouge_common GTest::gtest GTest::gtest_main)
+      target_link_libraries(test_${name} PRIVATE gouge_test_support GTest::gtest GTest::gtest_main)
       target_compile_definitions(test_${name} PRIVATE
         GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GOUGE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
       # One OpenMP thread per test unless a test sets its own: ctest runs tests side by
@@ -25,6 +31,7 @@ file(GLOB GOUGE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benc
 foreach(src ${GOUGE_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(bench-${name} ${src})
-  target_link_libraries(bench-${name} PRIVATE gouge_common)
-  target_compile_definitions(bench-${name} PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_link_libraries(bench-${name} PRIVATE gouge_test_support)
+  target_compile_definitions(bench-${name} PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             GOUGE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 endforeach()

@@ -1,4 +1,4 @@
-#include "series_csv.hpp"
+#include "io/series_csv.hpp"
 
 #include "core/errors.hpp"
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace gouge::post {
+namespace gouge {
 
 int SeriesTable::find(const std::string& name) const {
   for (std::size_t c = 0; c < names.size(); ++c)
@@ -63,4 +63,4 @@ std::optional<SeriesTable> read_series_csv(const std::string& path) {
   return t;
 }
 
-} // namespace gouge::post
+} // namespace gouge

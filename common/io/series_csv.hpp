@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace gouge::post {
+namespace gouge {
 
 struct SeriesTable {
   std::string path;
@@ -24,4 +24,4 @@ struct SeriesTable {
 /// a stage time series); throws UserError "<path>: line N: ..." for a malformed row.
 std::optional<SeriesTable> read_series_csv(const std::string& path);
 
-} // namespace gouge::post
+} // namespace gouge

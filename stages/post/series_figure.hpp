@@ -3,7 +3,7 @@
 // them) against shear strain when the stage has it, else time.
 #pragma once
 
-#include "series_csv.hpp"
+#include "io/series_csv.hpp"
 
 #include <string>
 #include <vector>

@@ -9,7 +9,7 @@
 #include "pfv/pfv_effect.hpp"
 
 // The dense packing generator of the PFV tests (jittered grid + overlap relaxation).
-#include "../pfv/packings.cpp"
+#include "packings.hpp"
 
 #include <chrono>
 #include <cmath>

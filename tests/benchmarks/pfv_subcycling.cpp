@@ -8,7 +8,7 @@
 #include "pfv/pfv_effect.hpp"
 
 // The dense packing and the spring DEM of the PFV tests.
-#include "../pfv/packings.cpp"
+#include "packings.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -4,7 +4,7 @@
 // at a chosen step (GOUGE_TEST_INTERRUPT_STEP), through the real signal handler.
 #include "io/checkpoint.hpp"
 #include "scene_compare.hpp"
-#include "../support/stage_runner.hpp"
+#include "stage_chain.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,35 +13,6 @@ using namespace gouge::testing;
 
 namespace {
 const std::string kConfig = source_path("configs/test_small.toml");
-
-struct Chain {
-  std::filesystem::path dir;
-  std::string generate, compact, shear;
-};
-
-/// generate -> compact -> a short fast shear, as far as `upto` needs, in this process's
-/// own folder.
-Chain chain(const std::string& upto) {
-  Chain c;
-  c.dir = scratch_dir("resume-chain");
-  c.generate = (c.dir / "generate.h5").string();
-  c.compact = (c.dir / "compact.h5").string();
-  c.shear = (c.dir / "shear.h5").string();
-  const std::string cfg = "--config " + kConfig + " --quiet ";
-  EXPECT_EQ(run_program("generate", cfg + "--out " + c.generate, c.dir).exit_code, 0);
-  if (upto == "generate") return c;
-  EXPECT_EQ(
-      run_program("compact", cfg + "--in " + c.generate + " --out " + c.compact, c.dir).exit_code,
-      0);
-  if (upto == "compact") return c;
-  const RunResult r = run_program("shear",
-                                  cfg + "--in " + c.compact + " --out " + c.shear +
-                                      " --set shear.velocity=0.2 --set plate_servo.gain=10 "
-                                      "--set shear.min_strain=0.1 --set shear.steady_band=0.2",
-                                  c.dir);
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return c;
-}
 
 /// The CSV's cells, less the columns that hold wall-clock times (they are measurements of
 /// the machine, not of the simulation).
@@ -92,11 +63,12 @@ void expect_resume_exact(const std::string& stage, const std::string& in, const 
 } // namespace
 
 TEST(Resume, CompactIsBitIdentical) {
-  expect_resume_exact("compact", chain("generate").generate, "--set compact.max_steps=3000", 1700);
+  expect_resume_exact("compact", stage_chain("generate", "resume-chain").generate,
+                      "--set compact.max_steps=3000", 1700);
 }
 
 TEST(Resume, ShearIsBitIdentical) {
-  expect_resume_exact("shear", chain("compact").compact,
+  expect_resume_exact("shear", stage_chain("compact", "resume-chain").compact,
                       "--set shear.max_steps=3000 --set shear.velocity=0.2", 1234);
 }
 
@@ -104,7 +76,7 @@ TEST(Resume, ShearIsBitIdentical) {
 // (remesh_interval 1000): interrupted at 1500, the resumed run crosses the step and
 // remesh at 2000 with the restored fluid state and servo integral.
 TEST(Resume, InjectIsBitIdenticalAcrossPressureStepAndRemesh) {
-  expect_resume_exact("inject", chain("shear").shear,
+  expect_resume_exact("inject", stage_chain("shear", "resume-chain").shear,
                       "--set inject.max_steps=2600 --set inject.steps_per_pressure_step=1000 "
                       "--set inject.pressure_step=2e5 --set fluid.remesh_interval=1000",
                       1500);

@@ -1,5 +1,5 @@
 // Runs the stage programs from build/bin in a scratch folder, as a user would. Shared by
-// the test folders (tests/support has no sources, so it builds no test program).
+// the test folders (tests/support builds the gouge_test_support library, no test program).
 #pragma once
 
 #include <cstdlib>
