@@ -47,6 +47,7 @@ void read_material(TableReader r, MaterialParams& p) {
 void read_time(TableReader r, TimeParams& p) {
   p.step_factor = r.number("step_factor", p.step_factor, Range::positive());
   p.allow_unstable_step = r.boolean("allow_unstable_step", p.allow_unstable_step);
+  p.max_overlap_ratio = r.number("max_overlap_ratio", p.max_overlap_ratio, Range::positive());
   if (p.step_factor > 1.0 && !p.allow_unstable_step)
     r.fail("step_factor", "is above the critical estimate (1.0); set [time] "
                           "allow_unstable_step = true to force it");

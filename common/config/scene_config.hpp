@@ -29,6 +29,7 @@ struct MaterialParams {               // [material]
 struct TimeParams {                 // [time]
   double step_factor = 0.5;         ///< dt = f * min r sqrt(rho / E)
   bool allow_unstable_step = false; ///< accept f > 1 (above the critical estimate)
+  double max_overlap_ratio = 0.2;   ///< an input overlap above this × the smaller radius is refused
 };
 
 struct PlateServoParams {    // [plate_servo], vertical servo of the top plate on sigma_n

@@ -79,10 +79,13 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
                           " (rerun with --resume)");
       }
       sim.step();
+      // Every step (O(N), a fraction of a percent of the step): an unstable run grows by
+      // orders of magnitude per step, and one step more would hand non-finite or absurd
+      // positions to the neighbour search and the mesh.
+      check_finite(scene, s.max_speed);
       if (hooks.each_step) hooks.each_step(scene);
       const std::int64_t k = since_start();
       if (k % s.csv_interval == 0) {
-        check_finite(scene, s.max_speed);
         series.add_row(hooks.row(scene));
         // Long runs: the CSV beside the output grows as the run goes (atomic rewrites).
         const auto now = std::chrono::steady_clock::now();
@@ -92,7 +95,6 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
         }
       }
       if (k % s.check_interval == 0) {
-        check_finite(scene, s.max_speed);
         if (hooks.done(scene)) {
           if (k % s.csv_interval != 0) series.add_row(hooks.row(scene));
           progress.finish(k, scene.clock.time, hooks.status ? hooks.status(scene) : "");

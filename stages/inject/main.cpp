@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
+#include "dem/overlap_check.hpp"
 #include "dem/plate_stress_mean.hpp"
 #include "dem/time_step.hpp"
 #include "effects/stage_context.hpp"
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
                  {}};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {"shear"}, "inject");
+    if (!o.resume)
+      refuse_large_overlaps(in.scene, in.config.time.max_overlap_ratio, o.in,
+                            "[time] max_overlap_ratio");
     const SceneConfig& cfg = in.config;
     const InjectParams& ip = cfg.inject;
     Scene& scene = in.scene;

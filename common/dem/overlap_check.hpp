@@ -1,0 +1,28 @@
+// The largest overlap of an input packing, relative to the smaller radius of the pair.
+// A DEM step turns an overlap δ into a force k_n δ at once: a packing with overlaps of a
+// sizeable fraction of a radius (a hand-made or rescaled input) would blow up in the
+// first steps, so the stages refuse it with a clear error instead.
+#pragma once
+
+#include "core/scene.hpp"
+
+#include <string>
+
+namespace gouge {
+
+struct LargestOverlap {
+  double ratio = 0;    ///< δ / min(r_i, r_j); 0 when nothing overlaps
+  std::int64_t i = -1; ///< particle id
+  std::int64_t j = -1; ///< particle id, or kBottomPlateIndex / kTopPlateIndex
+};
+
+/// Over all particle pairs (periodic images included) and particle-plate pairs, through a
+/// cell list (O(N)). Pairs glued to the same plate exert no force and are left out.
+LargestOverlap largest_overlap(const Scene& scene);
+
+/// Throws UserError naming `input` and the pair when the largest overlap exceeds
+/// `max_ratio` (the config key `key` sets it).
+void refuse_large_overlaps(const Scene& scene, double max_ratio, const std::string& input,
+                           const std::string& key);
+
+} // namespace gouge
