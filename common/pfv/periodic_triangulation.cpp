@@ -1,5 +1,7 @@
 #include "pfv/periodic_triangulation.hpp"
 
+#include <atomic>
+
 #include "core/errors.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -66,7 +68,16 @@ CellKey periodic_cell_key(const std::array<MeshVertex, 4>& cell) {
   return normalized_key(cell, min_particle_vertex(cell));
 }
 
+namespace {
+std::atomic<std::int64_t> g_triangulations{0};
+} // namespace
+
+std::int64_t triangulations_built() {
+  return g_triangulations.load();
+}
+
 PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin) {
+  ++g_triangulations;
   const double margin = std::min(image_margin, std::min(frame.cell_size.x(), frame.cell_size.z()));
   const std::size_t n = frame.position.size();
   const double lx = frame.cell_size.x(), lz = frame.cell_size.z();

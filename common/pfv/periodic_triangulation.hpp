@@ -26,6 +26,9 @@ inline constexpr double kPlateSphereFactor = 1e4;
 /// PoreTopology::unmatched_facets; the caller retries with a larger margin.
 PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin);
 
+/// How many triangulations this process has built (a dry scene must build none).
+std::int64_t triangulations_built();
+
 /// Identifies a cell up to a periodic translation: its vertices, translated so
 /// that the smallest particle vertex is unshifted, as sorted integers.
 using CellKey = std::array<std::uint64_t, 4>;
