@@ -27,7 +27,7 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade python3-h5py
 
-.PHONY: all deps bench-deps build test generate compact shear inject post clean-run bench-yade
+.PHONY: all deps bench-deps build test generate compact shear inject post clean-run bench-yade study
 all: post
 
 deps:
@@ -66,7 +66,7 @@ section_list = $(subst $(space),$(comma),$(strip $(SECTIONS_$(1))))
 refresh_stamp = { $(BIN)/gouge-config $(FLAGS) --sections $(call section_list,$(1)) > $(call STAMP,$(1)).new \
   || { rm -f $(call STAMP,$(1)).new; false; }; } && { cmp -s $(call STAMP,$(1)).new $(call STAMP,$(1)) && rm $(call STAMP,$(1)).new || mv $(call STAMP,$(1)).new $(call STAMP,$(1)); }
 ifneq ($(wildcard $(BIN)/gouge-config),)
-ifneq ($(filter-out deps bench-deps build test clean-run,$(or $(MAKECMDGOALS),all)),)
+ifneq ($(filter-out deps bench-deps build test clean-run bench-yade,$(or $(MAKECMDGOALS),all)),)
 STAMP_STATUS := $(shell mkdir -p $(RUN) && { $(foreach s,$(STAGES),$(call refresh_stamp,$(s)) &&) true; } 2>&1 || echo FAILED)
 ifneq ($(findstring FAILED,$(STAMP_STATUS)),)
 $(error $(filter-out FAILED,$(STAMP_STATUS)))
@@ -103,6 +103,16 @@ $(RUN)/post/.done: $(RUN)/inject.h5 $(call STAMP,post) $(BIN)/gouge-post
 	@touch $@
 
 $(BIN)/%: | build ;
+
+# --- accuracy against cost (issue 7): sweeps on the scene's own compacted and sheared
+# checkpoints (made first if needed); the table and figures go to STUDY_OUT, the runs to
+# $(RUN)/study. Demo size: about half an hour on one core. Paper size:
+#   make -C pipeline study CONFIG=configs/paper.toml STUDY_OUT=docs/study-paper
+STUDY_OUT   ?= $(ROOT)/docs/study
+STUDY_FLAGS ?=
+study: $(RUN)/shear.h5 $(BIN)/gouge-study
+	$(BIN)/gouge-study $(FLAGS) --compact $(RUN)/compact.h5 --shear $(RUN)/shear.h5 \
+	  --work $(RUN)/study --out $(call root_path,$(STUDY_OUT)) $(STUDY_FLAGS)
 
 clean-run:
 	rm -rf $(RUN)

@@ -1,0 +1,240 @@
+// gouge-study: what accuracy costs in time. Sweeps each knob that trades one for the
+// other on a study scene (time-step factor, pore-mesh remesh interval and deformation
+// tolerance, fluid sub-cycling, sample size), runs the stage programs with --set
+// overrides, and measures each run's error against a fine reference run of the same
+// scene on the observables users report: steady-state friction and porosity, the
+// critical pressure of the injection and the pore-pressure history. Writes study.csv,
+// study.md and one PNG per knob into --out.
+#include "config/scene_config.hpp"
+#include "core/errors.hpp"
+#include "io/stage_cli.hpp"
+#include "study_report.hpp"
+#include "study_runs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+
+using namespace gouge;
+using namespace gouge::study;
+
+namespace {
+
+std::string shown(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+/// |x − x_ref| for each observable `key`, stored as key + "_error".
+void add_errors(std::vector<RunResult>& runs, const std::vector<std::string>& keys) {
+  const auto ref = std::find_if(runs.begin(), runs.end(), [](auto& r) { return r.reference; });
+  if (ref == runs.end()) return;
+  const RunResult base = *ref;
+  for (auto& r : runs)
+    for (const auto& k : keys)
+      r.observables[k + "_error"] = std::abs(r.observables[k] - base.observables.at(k));
+}
+
+/// The largest difference of the mean pore pressure from the reference run's at the same
+/// step, over the steps both runs reached before the earlier of their ruptures.
+double pressure_history_error(const std::vector<std::vector<double>>& a,
+                              const std::vector<std::vector<double>>& ref, double pc,
+                              double pc_ref) {
+  const double limit = std::isfinite(pc) && std::isfinite(pc_ref) ? std::min(pc, pc_ref) : INFINITY;
+  double worst = 0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < a[0].size(); ++i) {
+    while (j < ref[0].size() && ref[0][j] < a[0][i])
+      ++j;
+    if (j == ref[0].size()) break;
+    if (ref[0][j] != a[0][i] || a[3][i] >= limit) continue;
+    worst = std::max(worst, std::abs(a[1][i] - ref[1][j]));
+  }
+  return worst;
+}
+
+/// One sentence from the runs: the cost and the error of the default against the reference.
+std::string summary(const KnobReport& k, const std::string& default_value,
+                    const std::string& what) {
+  const RunResult* ref = nullptr;
+  const RunResult* def = nullptr;
+  for (const auto& r : k.runs) {
+    if (r.reference) ref = &r;
+    if (r.value == default_value) def = &r;
+  }
+  if (!ref || !def || k.errors.empty()) return what;
+  std::string s = what + " Measured: the default " + def->value + " takes " +
+                  shown(std::round(10 * def->wall_seconds) / 10) + " s against " +
+                  shown(std::round(10 * ref->wall_seconds) / 10) + " s for the reference " +
+                  ref->value + ", at an error of ";
+  for (std::size_t e = 0; e < k.errors.size(); ++e) {
+    const auto it = def->observables.find(k.errors[e].key);
+    s += (e ? " and " : "") +
+         shown(it == def->observables.end() ? NAN : k.errors[e].factor * it->second) + " (" +
+         k.errors[e].title + ")";
+  }
+  return s + ".";
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  std::string compact, shear, work = "runs/study";
+  std::vector<std::string> knobs = {"step_factor", "remesh_interval", "remesh_strain_tolerance",
+                                    "solve_interval", "sample_size"};
+  std::vector<std::int64_t> sizes;
+  double strain = 0.3;
+  std::int64_t steps_per_level = 1000;
+  StageSpec spec{"gouge-study",
+                 "Accuracy against cost: sweeps of the time step, remesh policy, fluid "
+                 "sub-cycling and sample size, errors against a fine reference run",
+                 true,
+                 false,
+                 true,
+                 false,
+                 [&](CLI::App& app) {
+                   app.add_option("--compact", compact,
+                                  "compacted checkpoint of the study scene (time-step sweep)");
+                   app.add_option("--shear", shear,
+                                  "steady-state shear checkpoint (remesh and sub-cycling sweeps)");
+                   app.add_option("--work", work, "folder for the runs (default runs/study)");
+                   app.add_option("--knobs", knobs,
+                                  "knobs to sweep (default all: step_factor remesh_interval "
+                                  "remesh_strain_tolerance solve_interval sample_size)");
+                   app.add_option("--sizes", sizes,
+                                  "sphere counts of the sample-size sweep (default count/4, "
+                                  "count/2, count)");
+                   app.add_option("--strain", strain,
+                                  "shear strain of each time-step run (default 0.3); "
+                                  "friction and porosity are means over its second half")
+                       ->check(CLI::PositiveNumber);
+                   app.add_option("--steps-per-level", steps_per_level,
+                                  "[inject] steps_per_pressure_step of the injection runs "
+                                  "(default 1000)")
+                       ->check(CLI::PositiveNumber);
+                 }};
+  return run_stage(argc, argv, spec, [&](const StageOptions& o) {
+    const SceneConfig cfg = load_scene_config(o.config, o.set);
+    const std::set<std::string> known = {"step_factor", "remesh_interval",
+                                         "remesh_strain_tolerance", "solve_interval",
+                                         "sample_size"};
+    for (const auto& k : knobs)
+      if (!known.contains(k)) throw UserError("--knobs: unknown knob '" + k + "'");
+    auto wants = [&](const char* k) {
+      return std::find(knobs.begin(), knobs.end(), k) != knobs.end();
+    };
+    const bool needs_compact = wants("step_factor");
+    const bool needs_shear =
+        wants("remesh_interval") || wants("remesh_strain_tolerance") || wants("solve_interval");
+    if (needs_compact) require_input_file("--compact", compact);
+    if (needs_shear) require_input_file("--shear", shear);
+    std::filesystem::create_directories(o.out);
+    StudySetup s{std::filesystem::path(argv[0]).parent_path().string(), o.config, work,
+                 o.threads > 0 ? o.threads : 1, o.quiet};
+    if (s.bin_dir.empty()) s.bin_dir = ".";
+    std::vector<std::string> base_sets = o.set;
+    std::vector<KnobReport> reports;
+
+    if (wants("step_factor")) {
+      KnobReport k{"step_factor", "", {}, {}, {}};
+      for (double f : {0.1, 0.2, 0.3, 0.5, 0.7, 0.9}) {
+        auto sets = base_sets;
+        sets.push_back("time.step_factor=" + shown(f));
+        RunResult r = shear_to_strain(s, k.knob, shown(f), compact, strain, sets);
+        r.reference = f == 0.1;
+        k.runs.push_back(r);
+      }
+      add_errors(k.runs, {"friction", "porosity"});
+      k.columns = {{"friction", "friction", 1},
+                   {"friction_error", "friction error", 1},
+                   {"porosity", "porosity", 1},
+                   {"porosity_error", "porosity error", 1}};
+      k.errors = {{"friction_error", "friction error", 1}, {"porosity_error", "porosity error", 1}};
+      k.summary = summary(k, shown(cfg.time.step_factor),
+                          "dt = f · r_min sqrt(ρ/E): the cost goes as 1/f; a shear to strain " +
+                              shown(strain) +
+                              " from the compacted state, friction and porosity "
+                              "averaged over its second half.");
+      reports.push_back(k);
+    }
+
+    // The injection sweeps share one reference per knob; the pressure rises by
+    // [inject] pressure_step every steps_per_level steps up to the rupture.
+    auto inject_sweep = [&](const std::string& knob, const std::string& key,
+                            const std::vector<std::string>& values, const std::string& reference,
+                            const std::vector<std::string>& fixed, const std::string& what,
+                            const std::string& default_value) {
+      KnobReport k{knob, "", {}, {}, {}};
+      std::vector<std::vector<std::vector<double>>> histories;
+      for (const auto& v : values) {
+        auto sets = base_sets;
+        sets.insert(sets.end(), fixed.begin(), fixed.end());
+        sets.push_back("inject.steps_per_pressure_step=" + std::to_string(steps_per_level));
+        sets.push_back(key + "=" + v);
+        histories.emplace_back();
+        RunResult r = inject_to_rupture(s, knob, v, shear, sets, &histories.back());
+        r.reference = v == reference;
+        k.runs.push_back(r);
+      }
+      add_errors(k.runs, {"critical_pressure"});
+      const auto ref = std::find(values.begin(), values.end(), reference) - values.begin();
+      for (std::size_t i = 0; i < k.runs.size(); ++i)
+        k.runs[i].observables["pressure_history_error"] = pressure_history_error(
+            histories[i], histories[std::size_t(ref)], k.runs[i].observables["critical_pressure"],
+            k.runs[std::size_t(ref)].observables["critical_pressure"]);
+      k.columns = {{"critical_pressure", "critical pressure [kPa]", 1e-3},
+                   {"critical_pressure_error", "critical pressure error [kPa]", 1e-3},
+                   {"pressure_history_error", "mean pore pressure error [kPa]", 1e-3},
+                   {"fluid_solve_seconds", "fluid solve time [s]", 1}};
+      k.errors = {{"critical_pressure_error", "critical pressure error [kPa]", 1e-3},
+                  {"pressure_history_error", "mean pore pressure error [kPa]", 1e-3}};
+      k.summary = summary(k, default_value, what);
+      reports.push_back(k);
+    };
+    if (wants("remesh_interval"))
+      inject_sweep("remesh_interval", "fluid.remesh_interval", {"250", "1000", "4000"}, "250", {},
+                   "Steps between pore-mesh rebuilds (each rebuild: triangulation, geometry and "
+                   "a new Cholesky factorization); the deformation tolerance also applies.",
+                   std::to_string(cfg.fluid.remesh_interval));
+    if (wants("remesh_strain_tolerance"))
+      inject_sweep("remesh_strain_tolerance", "fluid.remesh_strain_tolerance",
+                   {"0.01", "0.05", "0.2"}, "0.01", {},
+                   "Relative change of a pore cell's volume that forces an early remesh.",
+                   shown(cfg.fluid.remesh_strain_tolerance));
+    if (wants("solve_interval"))
+      inject_sweep("solve_interval", "fluid.solve_interval", {"1", "2", "5", "10"}, "1", {},
+                   "DEM steps per fluid step (sub-cycling: the pressure is solved every N steps "
+                   "with the mean volume rate, and the fluid forces held in between).",
+                   std::to_string(cfg.fluid.solve_interval));
+
+    if (wants("sample_size")) {
+      KnobReport k{"sample_size", "", {}, {}, {}};
+      if (sizes.empty()) sizes = {cfg.sample.count / 4, cfg.sample.count / 2, cfg.sample.count};
+      const std::int64_t largest = *std::max_element(sizes.begin(), sizes.end());
+      for (std::int64_t n : sizes) {
+        RunResult r = sample_size_run(s, n, cfg.sample.cell_x, cfg.sample.cell_z, cfg.sample.count);
+        r.reference = n == largest;
+        k.runs.push_back(r);
+      }
+      add_errors(k.runs, {"friction", "porosity"});
+      k.columns = {{"friction", "mu_ss", 1},
+                   {"friction_std", "mu scatter (std)", 1},
+                   {"friction_error", "mu_ss error", 1},
+                   {"porosity", "porosity_ss", 1},
+                   {"porosity_error", "porosity error", 1},
+                   {"steady", "steady (1) or max_strain (0)", 1}};
+      k.errors = {{"friction_error", "mu_ss error", 1}, {"porosity_error", "porosity error", 1}};
+      k.summary = "Spheres in the layer (the cell scaled as count^(1/3), so the layer keeps its "
+                  "shape), each generated, compacted and sheared to steady state; the largest "
+                  "is the reference. The cost grows faster than the count (more steps to the "
+                  "same strain in a thicker layer); the scatter of μ shrinks with it.";
+      reports.push_back(k);
+    }
+    write_study(o.out, o.config + (o.set.empty() ? "" : " with overrides"), reports);
+    std::printf("gouge-study: wrote %s/study.md, study.csv and %zu figures\n", o.out.c_str(),
+                reports.size());
+  });
+}
