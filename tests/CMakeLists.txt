@@ -7,6 +7,7 @@ file(GLOB GOUGE_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(gouge_test_support STATIC ${GOUGE_TEST_SUPPORT_SOURCES})
 target_link_libraries(gouge_test_support PUBLIC gouge_common)
 target_include_directories(gouge_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(gouge_test_support PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 file(GLOB GOUGE_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${GOUGE_TEST_DIRS})
   get_filename_component(name ${dir} NAME)

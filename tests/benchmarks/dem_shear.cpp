@@ -5,10 +5,9 @@
 // after a warm-up for each thread count in THREADS (comma-separated, default "1,2"; a
 // single count lets perf stat measure one configuration). Prints steps/s, particle-steps/s and the
 // share of time in neighbour search, contact law, gather, integration and the servos.
+#include "bench_scene.hpp"
 #include "config/scene_config.hpp"
 #include "dem/contact_effect.hpp"
-#include "dem/plate_glue.hpp"
-#include "dem/time_step.hpp"
 #include "effects/simulation.hpp"
 #include "effects/stage_context.hpp"
 #include "io/checkpoint.hpp"
@@ -28,8 +27,6 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
-    const std::string config =
-        argc > 2 ? argv[2] : std::string(GOUGE_SOURCE_DIR) + "/configs/paper.toml";
     const int steps = argc > 3 ? std::atoi(argv[3]) : 3000;
     std::vector<int> thread_counts;
     {
@@ -37,12 +34,10 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(list, item, ',');)
         if (std::atoi(item.c_str()) > 0) thread_counts.push_back(std::atoi(item.c_str()));
     }
-    const SceneConfig cfg = load_scene_config(config, {});
-    CheckpointInfo info;
-    Scene base = read_checkpoint(argv[1], &info, {"compact", "shear", "inject"});
-    base.clock.dt = choose_time_step(base.particles, cfg.material.contact_modulus,
-                                     cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
-    if (info.stage == "compact") glue_to_plates(base, cfg.shear.glue_distance);
+    testing::BenchScene input = testing::load_bench_scene(argv[1], argc > 2 ? argv[2] : "");
+    const SceneConfig& cfg = input.config;
+    const CheckpointInfo& info = input.info;
+    const Scene& base = input.scene;
     std::printf("bench-dem_shear: %zu particles from %s (stage %s), dt = %.3e s, %d steps\n",
                 base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, steps);
     double rate1 = 0;

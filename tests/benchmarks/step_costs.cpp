@@ -6,11 +6,10 @@
 // times STEPS coupled steps after the first fluid step. Prints ms/step per effect and
 // the pfv effect's parts (volume update, solve, forces, remesh amortized over
 // [fluid] remesh_interval), the coupled/dry ratio, and the peak resident memory.
+#include "bench_scene.hpp"
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
 #include "dem/contact_effect.hpp"
-#include "dem/plate_glue.hpp"
-#include "dem/time_step.hpp"
 #include "effects/simulation.hpp"
 #include "effects/stage_context.hpp"
 #include "io/checkpoint.hpp"
@@ -57,17 +56,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
-    const std::string config =
-        argc > 2 ? argv[2] : std::string(GOUGE_SOURCE_DIR) + "/configs/paper.toml";
     const int steps = argc > 3 ? std::atoi(argv[3]) : 200;
     const int threads = argc > 4 ? std::atoi(argv[4]) : 1;
     omp_set_num_threads(threads);
-    const SceneConfig cfg = load_scene_config(config, {});
-    CheckpointInfo info;
-    Scene base = read_checkpoint(argv[1], &info, {"compact", "shear", "inject"});
-    base.clock.dt = choose_time_step(base.particles, cfg.material.contact_modulus,
-                                     cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
-    if (info.stage == "compact") glue_to_plates(base, cfg.shear.glue_distance);
+    testing::BenchScene input = testing::load_bench_scene(argv[1], argc > 2 ? argv[2] : "");
+    const SceneConfig& cfg = input.config;
+    const CheckpointInfo& info = input.info;
+    const Scene& base = input.scene;
+    const std::string& config = cfg.file;
     const double tau_ss = info.results.contains("tau_ss")
                               ? info.results.at("tau_ss")
                               : -base.plates[kTop].force.x() / base.cell.area();

@@ -1,0 +1,22 @@
+#include "bench_scene.hpp"
+
+#include "dem/plate_glue.hpp"
+#include "dem/time_step.hpp"
+
+namespace gouge::testing {
+
+BenchScene load_bench_scene(const std::string& checkpoint, const std::string& config) {
+  BenchScene b{
+      load_scene_config(
+          config.empty() ? std::string(GOUGE_SOURCE_DIR) + "/configs/paper.toml" : config, {}),
+      {},
+      {}};
+  b.scene = read_checkpoint(checkpoint, &b.info, {"compact", "shear", "inject"});
+  const SceneConfig& cfg = b.config;
+  b.scene.clock.dt = choose_time_step(b.scene.particles, cfg.material.contact_modulus,
+                                      cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
+  if (b.info.stage == "compact") glue_to_plates(b.scene, cfg.shear.glue_distance);
+  return b;
+}
+
+} // namespace gouge::testing
