@@ -307,8 +307,12 @@ void PfvEffect::before_forces(Scene& scene) {
     std::vector<double> storage(network_.cell_count());
     for (std::size_t c = 0; c < storage.size(); ++c)
       storage[c] = network_.fluid_volume[c] / (bulk_modulus_ * dt);
-    solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &timings_.assembly,
-                    &timings_.analysis, &timings_.factorization, order_);
+    try {
+      solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &timings_.assembly,
+                      &timings_.analysis, &timings_.factorization, order_);
+    } catch (const NumericalError& e) {
+      throw NumericalError("step " + std::to_string(step) + ": " + e.what());
+    }
     order_ = solver_.elimination_order();
     for (double& r : order_)
       if (r < 0) r = std::numeric_limits<double>::quiet_NaN();
@@ -321,9 +325,11 @@ void PfvEffect::before_forces(Scene& scene) {
   for (std::size_t c = 0; c < volume_rate_.size(); ++c)
     volume_rate_[c] = (volume_now_[c] - last_volume_[c]) / dt;
   solver_.solve(network_, pressure_, volume_rate_, boundary_, pressure_);
-  for (double p : pressure_)
-    if (!std::isfinite(p))
-      throw NumericalError("pfv: non-finite pore pressure at step " + std::to_string(step));
+  for (std::size_t c = 0; c < pressure_.size(); ++c)
+    if (!std::isfinite(pressure_[c]))
+      throw NumericalError("step " + std::to_string(step) +
+                           ": pfv: non-finite pore pressure in cell " + std::to_string(c) + " of " +
+                           std::to_string(pressure_.size()));
   timings_.solve += seconds_since(t0);
   ++timings_.fluid_steps;
 
