@@ -233,7 +233,10 @@ int main(int argc, char** argv) {
                   "same strain in a thicker layer); the scatter of μ shrinks with it.";
       reports.push_back(k);
     }
-    write_study(o.out, o.config + (o.set.empty() ? "" : " with overrides"), reports);
+    // The scene named as its folder and file (configs/demo.toml), not as a machine's path.
+    const std::filesystem::path cp(o.config);
+    const std::string scene = (cp.parent_path().filename() / cp.filename()).string();
+    write_study(o.out, scene + (o.set.empty() ? "" : " with overrides"), reports);
     std::printf("gouge-study: wrote %s/study.md, study.csv and %zu figures\n", o.out.c_str(),
                 reports.size());
   });
