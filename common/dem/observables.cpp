@@ -61,18 +61,26 @@ Observables measure(const Scene& s, double tan_phi, double band_exclusion) {
 
 void check_finite(const Scene& s, double max_speed) {
   const auto& P = s.particles;
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const bool finite =
-        P.position[p].allFinite() && P.velocity[p].allFinite() && P.angular_velocity[p].allFinite();
-    const double v = finite ? P.velocity[p].norm() : 0;
-    if (!finite || v > max_speed) {
-      std::ostringstream m;
-      m << "step " << s.clock.step << ": particle " << P.id[p]
-        << (finite ? " runs away (speed " + std::to_string(v) + " m/s)"
-                   : " has a non-finite position or velocity");
-      throw NumericalError(m.str());
+  // Called every step: a branch-free scan without square roots first (a NaN or inf fails
+  // every comparison, so `!(x <= limit)` catches it), the message only when it fails.
+  const double max2 = max_speed * max_speed;
+  bool bad = false;
+  for (std::size_t p = 0; p < P.size(); ++p)
+    bad |= !(P.velocity[p].squaredNorm() <= max2) |
+           !(P.position[p].squaredNorm() + P.angular_velocity[p].squaredNorm() < INFINITY);
+  if (bad)
+    for (std::size_t p = 0; p < P.size(); ++p) {
+      const bool finite = P.position[p].allFinite() && P.velocity[p].allFinite() &&
+                          P.angular_velocity[p].allFinite();
+      const double v = finite ? P.velocity[p].norm() : 0;
+      if (!finite || v > max_speed) {
+        std::ostringstream m;
+        m << "step " << s.clock.step << ": particle " << P.id[p]
+          << (finite ? " runs away (speed " + std::to_string(v) + " m/s)"
+                     : " has a non-finite position or velocity");
+        throw NumericalError(m.str());
+      }
     }
-  }
   for (int k = 0; k < 2; ++k)
     if (!s.plates[k].position.allFinite() || !s.plates[k].force.allFinite())
       throw NumericalError("step " + std::to_string(s.clock.step) + ": plate " +
