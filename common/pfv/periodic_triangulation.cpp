@@ -1,7 +1,5 @@
 #include "pfv/periodic_triangulation.hpp"
 
-#include <atomic>
-
 #include "core/errors.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -12,6 +10,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <string>
 #include <unordered_map>
 

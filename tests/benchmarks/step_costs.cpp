@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
       const pfv::PfvTimings before = fluid->timings();
       const double coupled = time_steps(sim, steps, "coupled (inject effects)");
       const pfv::PfvTimings after = fluid->timings();
-      const double remesh = before.remesh_total() / std::max<std::int64_t>(before.remeshes, 1);
+      const double meshes = double(std::max<std::int64_t>(before.remeshes, 1));
+      const double remesh = before.remesh_total() / meshes;
       const double fluid_steps = double(after.fluid_steps - before.fluid_steps);
       std::printf("  pfv parts: volume update %.3f, solve %.3f, forces %.3f ms/step; "
                   "%.0f fluid solves in %d steps\n",
@@ -105,9 +106,8 @@ int main(int argc, char** argv) {
                   1e3 * (after.forces - before.forces) / steps, fluid_steps, steps);
       std::printf("  remesh %.3f s (triangulation %.3f, geometry %.3f, assembly %.3f, analysis "
                   "%.3f, factorization %.3f); every %lld steps: %.3f ms/step amortized\n",
-                  remesh, before.triangulation / before.remeshes, before.geometry / before.remeshes,
-                  before.assembly / before.remeshes, before.analysis / before.remeshes,
-                  before.factorization / before.remeshes,
+                  remesh, before.triangulation / meshes, before.geometry / meshes,
+                  before.assembly / meshes, before.analysis / meshes, before.factorization / meshes,
                   static_cast<long long>(cfg.fluid.remesh_interval),
                   1e3 * remesh / cfg.fluid.remesh_interval);
       const double amortized = coupled + remesh / cfg.fluid.remesh_interval;

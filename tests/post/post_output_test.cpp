@@ -6,6 +6,7 @@
 #include "dem/analysis_slice.hpp"
 #include "dem/linear_coulomb_contact.hpp"
 #include "io/checkpoint.hpp"
+#include "packings.hpp"
 #include "pfv/pfv_effect.hpp"
 #include "post_fixture.hpp"
 
@@ -121,9 +122,7 @@ TEST(PostOutputs, SliceHoldsTheSlabAndOnlyIt) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   CheckpointInfo info;
   const Scene s = read_checkpoint(in, &info, {});
-  double mean_d = 0;
-  for (double rad : s.particles.radius)
-    mean_d += 2 * rad / double(s.particles.size());
+  const double mean_d = pfv::testing::mean_diameter(s);
   const double half = 1.5 * mean_d, lz = s.cell.size.z(), zc = 0.5 * lz;
   ASSERT_LT(2 * half, lz);
   std::size_t expected = 0;
@@ -158,9 +157,7 @@ TEST(PostOutputs, SlidingContactsAndNormalisationOverStages) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   CheckpointInfo info;
   const Scene s = read_checkpoint(second, &info, {});
-  double mean_d = 0;
-  for (double rad : s.particles.radius)
-    mean_d += 2 * rad / double(s.particles.size());
+  const double mean_d = pfv::testing::mean_diameter(s);
   const double band = 2 * mean_d;
   const double yb = s.plates[kBottom].position.y(), yt = s.plates[kTop].position.y();
   std::size_t expected = 0, in_band = 0;

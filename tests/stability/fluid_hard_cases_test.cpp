@@ -103,7 +103,7 @@ TEST(FluidHardCases, HiddenSpheresAreNoErrorAndPressuresStayInRange) {
   for (std::size_t i = 0; i < big; i += 4, ++hidden) {
     const std::size_t k = s.particles.size();
     s.particles.resize(k + 1);
-    const double rs = 0.25 * r; // centre 0.3 r from the big centre: power -0.91 r^2 < -rs^2
+    const double rs = 0.25 * r; // centre 0.3 r from the big centre: power -0.9 r^2 < -rs^2
     s.particles.id[k] = static_cast<std::int64_t>(k);
     s.particles.radius[k] = rs;
     s.particles.mass[k] = 2600.0 * 4.0 / 3.0 * M_PI * rs * rs * rs;
