@@ -21,6 +21,17 @@ void particle_fluid_forces(const PoreNetwork& net, std::span<const double> drop,
                            std::span<Vec3> drag_part) {
   const auto np = static_cast<std::int64_t>(net.particle_slot_offset.size()) - 1;
   const bool parts = !pressure_part.empty() && !drag_part.empty();
+  if (!parts) {
+    // The per-step path: one streamed pass over the slots' force weights.
+#pragma omp parallel for schedule(static) if (np >= min_parallel_items())
+    for (std::int64_t p = 0; p < np; ++p) {
+      Vec3 f = Vec3::Zero();
+      for (std::int32_t q = net.particle_slot_offset[p]; q < net.particle_slot_offset[p + 1]; ++q)
+        f += drop[net.particle_slot_throat[q]] * net.particle_slot_force[q];
+      force[p] = f;
+    }
+    return;
+  }
 #pragma omp parallel for schedule(static) if (np >= min_parallel_items())
   for (std::int64_t p = 0; p < np; ++p) {
     Vec3 fp = Vec3::Zero(), fd = Vec3::Zero();
@@ -32,10 +43,8 @@ void particle_fluid_forces(const PoreNetwork& net, std::span<const double> drop,
       fd += net.throat_drag_area[t][i] * dn;
     }
     force[p] = fp + fd;
-    if (parts) {
-      pressure_part[p] = fp;
-      drag_part[p] = fd;
-    }
+    pressure_part[p] = fp;
+    drag_part[p] = fd;
   }
 }
 

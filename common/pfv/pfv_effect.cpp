@@ -81,9 +81,9 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
   if (region) region->resize(nc);
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c) {
-    const auto& cell = net.topology.cells[c];
-    fluid[c] = cell_volume(frame, cell, min_fluid_fraction).fluid;
-    if (region) (*region)[c] = region_volume(frame, cell);
+    const CellVolume v = cell_volume(frame, net.topology.cells[c], min_fluid_fraction);
+    fluid[c] = v.fluid;
+    if (region) (*region)[c] = v.signed_region;
   }
 }
 
@@ -153,7 +153,9 @@ MeshFrame PfvEffect::frame_of(const Scene& scene, const MeshFrame& reference) co
   MeshFrame f;
   const std::size_t n = scene.particles.size();
   f.position.resize(n);
-  for (std::size_t p = 0; p < n; ++p) {
+  const auto np = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static) if (np >= min_parallel_items())
+  for (std::int64_t p = 0; p < np; ++p) {
     const Vec3& ref = reference.position[p];
     f.position[p] = ref + scene.cell.shortest(scene.particles.position[p] - ref);
   }
@@ -321,15 +323,22 @@ void PfvEffect::before_forces(Scene& scene) {
   }
 
   t0 = std::chrono::steady_clock::now();
+  const auto cells = static_cast<std::int64_t>(network_.cell_count());
   volume_rate_.resize(network_.cell_count());
-  for (std::size_t c = 0; c < volume_rate_.size(); ++c)
+#pragma omp parallel for schedule(static) if (cells >= min_parallel_items())
+  for (std::int64_t c = 0; c < cells; ++c)
     volume_rate_[c] = (volume_now_[c] - last_volume_[c]) / dt;
   solver_.solve(network_, pressure_, volume_rate_, boundary_, pressure_);
-  for (std::size_t c = 0; c < pressure_.size(); ++c)
-    if (!std::isfinite(pressure_[c]))
-      throw NumericalError("step " + std::to_string(step) +
-                           ": pfv: non-finite pore pressure in cell " + std::to_string(c) + " of " +
-                           std::to_string(pressure_.size()));
+  double sum = 0; // finite unless some pressure is not
+#pragma omp parallel for schedule(static) if (cells >= min_parallel_items()) reduction(+ : sum)
+  for (std::int64_t c = 0; c < cells; ++c)
+    sum += pressure_[c] * 0.0;
+  if (!std::isfinite(sum))
+    for (std::size_t c = 0; c < pressure_.size(); ++c)
+      if (!std::isfinite(pressure_[c]))
+        throw NumericalError("step " + std::to_string(step) +
+                             ": pfv: non-finite pore pressure in cell " + std::to_string(c) +
+                             " of " + std::to_string(pressure_.size()));
   timings_.solve += seconds_since(t0);
   ++timings_.fluid_steps;
 

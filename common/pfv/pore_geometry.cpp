@@ -6,17 +6,46 @@
 
 namespace gouge::pfv {
 
+double upper_atan2(double y, double x) {
+  // Cephes' atan (S. L. Moshier): reduction of the ratio to [0, tan(pi/8)] and
+  // the degree 4/5 rational approximant x + x^3 P(x^2) / Q(x^2) there.
+  constexpr double kP[5] = {-8.750608600031904122785e-1, -1.615753718733365076637e1,
+                            -7.500855792314704667340e1, -1.228866684490136173410e2,
+                            -6.485021904942025371773e1};
+  constexpr double kQ[5] = {2.485846490142306297962e1, 1.650270098316988542046e2,
+                            4.328810604912902668951e2, 4.853903996359136964868e2,
+                            1.945506571482613964425e2};
+  constexpr double kTanPi8 = 0.41421356237309504880;
+  constexpr double kPi = 3.14159265358979323846;
+  const double ax = std::abs(x);
+  const bool steep = y > ax; // the angle to the x axis is above pi/4: take its complement
+  const double num = steep ? ax : y, den = steep ? y : ax;
+  if (!(den > 0)) return den == 0 ? (x < 0 ? kPi : 0.0) : den + num; // NaN stays NaN
+  // t = num / den in [0, 1]; above tan(pi/8), atan t = pi/4 + atan((t - 1) / (t + 1)),
+  // the reduced ratio taken in one division.
+  const bool upper = num > kTanPi8 * den;
+  const double t = upper ? (num - den) / (num + den) : num / den;
+  const double z = t * t;
+  const double p = (((kP[0] * z + kP[1]) * z + kP[2]) * z + kP[3]) * z + kP[4];
+  const double q = ((((z + kQ[0]) * z + kQ[1]) * z + kQ[2]) * z + kQ[3]) * z + kQ[4];
+  double a = t + t * z * p / q;
+  if (upper) a += 0.25 * kPi;
+  if (steep) a = 0.5 * kPi - a;
+  return x < 0 ? kPi - a : a;
+}
+
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 u = b - a, v = c - a, w = d - a;
   const double nu = u.norm(), nv = v.norm(), nw = w.norm();
   const double triple = std::abs(u.dot(v.cross(w)));
   const double denom = nu * nv * nw + u.dot(v) * nw + u.dot(w) * nv + v.dot(w) * nu;
-  // atan2 keeps the branch right for solid angles above pi (denominator < 0).
-  return 2 * std::atan2(triple, denom);
+  // The two-argument form keeps the branch right for solid angles above pi
+  // (denominator < 0).
+  return 2 * upper_atan2(triple, denom);
 }
 
 double angle_between(const Vec3& u, const Vec3& v) {
-  return std::atan2(u.cross(v).norm(), u.dot(v));
+  return upper_atan2(u.cross(v).norm(), u.dot(v));
 }
 
 namespace {
@@ -87,19 +116,32 @@ CellVolume cell_volume(const MeshFrame& f, const std::array<MeshVertex, 4>& cell
   CellVolume v;
   double solid = 0;
   if (s.plates == 0) {
-    std::array<Vec3, 4> x;
-    for (int i = 0; i < 4; ++i)
-      x[i] = f.vertex_position(cell[i]);
-    v.region = std::abs((x[1] - x[0]).dot((x[2] - x[0]).cross(x[3] - x[0]))) / 6.0;
+    // The four vertex solid angles share the six edges and the triple product
+    // (Van Oosterom & Strackee at each vertex, edges oriented away from it).
+    const Vec3 x0 = f.vertex_position(cell[0]);
+    const Vec3 e01 = f.vertex_position(cell[1]) - x0, e02 = f.vertex_position(cell[2]) - x0,
+               e03 = f.vertex_position(cell[3]) - x0;
+    const Vec3 e12 = e02 - e01, e13 = e03 - e01, e23 = e03 - e02;
+    const double l01 = e01.norm(), l02 = e02.norm(), l03 = e03.norm(), l12 = e12.norm(),
+                 l13 = e13.norm(), l23 = e23.norm();
+    const double six_v = e01.dot(e02.cross(e03));
+    const double triple = std::abs(six_v);
+    v.signed_region = six_v / 6.0;
+    v.region = triple / 6.0;
+    const double d01_02 = e01.dot(e02), d01_03 = e01.dot(e03), d02_03 = e02.dot(e03);
+    const double d01_12 = e01.dot(e12), d01_13 = e01.dot(e13), d12_13 = e12.dot(e13);
+    const double d02_12 = e02.dot(e12), d02_23 = e02.dot(e23), d12_23 = e12.dot(e23);
+    const double d03_13 = e03.dot(e13), d03_23 = e03.dot(e23), d13_23 = e13.dot(e23);
+    const double denom[4] = {l01 * l02 * l03 + d01_02 * l03 + d01_03 * l02 + d02_03 * l01,
+                             l01 * l12 * l13 - d01_12 * l13 - d01_13 * l12 + d12_13 * l01,
+                             l02 * l12 * l23 + d02_12 * l23 - d02_23 * l12 - d12_23 * l02,
+                             l03 * l13 * l23 + d03_13 * l23 + d03_23 * l13 + d13_23 * l03};
     for (int i = 0; i < 4; ++i) {
       const double r = radius(f, cell[i]);
-      solid +=
-          r * r * r *
-          solid_angle(x[i], x[kFacetVertex[i][0]], x[kFacetVertex[i][1]], x[kFacetVertex[i][2]]) /
-          3.0;
+      solid += r * r * r * 2 * upper_atan2(triple, denom[i]) / 3.0;
     }
   } else if (s.plates == 1) {
-    v.region = region_volume(f, cell);
+    v.region = v.signed_region = region_volume(f, cell);
     const Vec3 down = -plate_inward(s.plate);
     std::array<Vec3, 3> x;
     for (int i = 0; i < 3; ++i)

@@ -19,6 +19,9 @@ inline constexpr double kMinThroatLengthRatio = 0.1;
 /// Vertex k of a cell's facet opposite vertex j.
 inline constexpr int kFacetVertex[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
+/// atan2(y, x) for y >= 0, in [0, pi], to about 1 ulp: the angles of the pore
+/// geometry are all of this kind, and it costs a third of the library's.
+double upper_atan2(double y, double x);
 /// Solid angle at a of the trihedral spanned by b - a, c - a, d - a (Van Oosterom & Strackee 1983).
 double solid_angle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 /// Angle between two vectors, in [0, pi].
@@ -30,8 +33,9 @@ inline Vec3 plate_inward(int plate) {
 }
 
 struct CellVolume {
-  double region = 0; ///< tetrahedron, or prism between the spheres' facet and the plate, m^3
-  double fluid = 0;  ///< region minus the sphere sectors r^3 Omega / 3, floored, m^3
+  double region = 0;        ///< tetrahedron, or prism between the spheres' facet and the plate, m^3
+  double fluid = 0;         ///< region minus the sphere sectors r^3 Omega / 3, floored, m^3
+  double signed_region = 0; ///< region with the tetrahedron's orientation sign, m^3
 };
 
 /// Volumes of a cell with its vertices where `frame` puts them.

@@ -109,6 +109,10 @@ struct PoreNetwork {
   /// Per particle: the (throat, facet slot) pairs it takes force from, slot = 3 t + i.
   std::vector<std::int32_t> particle_slot_offset; ///< size N + 1
   std::vector<std::int32_t> particle_slot;
+  /// The same slots as a linear map from pressure drops to forces: the slot's
+  /// throat, and (s_i + d_i) n_t, m^2 (fixed between remeshes, like the geometry).
+  std::vector<std::int32_t> particle_slot_throat;
+  std::vector<Vec3> particle_slot_force;
 
   std::size_t cell_count() const { return topology.cells.size(); }
   std::size_t throat_count() const { return throat_cells.size(); }

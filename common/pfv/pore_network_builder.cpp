@@ -136,6 +136,14 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
     for (int k = 0; k < 3; ++k)
       if (const std::int32_t p = net.throat_particle[t][k]; p >= 0)
         net.particle_slot[fill[p]++] = static_cast<std::int32_t>(3 * t + k);
+  net.particle_slot_throat.resize(net.particle_slot.size());
+  net.particle_slot_force.resize(net.particle_slot.size());
+  for (std::size_t q = 0; q < net.particle_slot.size(); ++q) {
+    const std::int32_t t = net.particle_slot[q] / 3, k = net.particle_slot[q] % 3;
+    net.particle_slot_throat[q] = t;
+    net.particle_slot_force[q] =
+        (net.throat_section_area[t][k] + net.throat_drag_area[t][k]) * net.throat_normal[t];
+  }
 }
 
 } // namespace

@@ -48,9 +48,11 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
   if (n == 0) throw NumericalError("pfv: every pore cell has an imposed pressure");
 
   // Diagonal and off-diagonal entries, column by column (column = unknown of cell c).
-  std::vector<std::int32_t> cell_of(n);
+  cell_of_.assign(n, 0);
   for (std::size_t c = 0; c < nc; ++c)
-    if (row_[c] >= 0) cell_of[row_[c]] = static_cast<std::int32_t>(c);
+    if (row_[c] >= 0) cell_of_[row_[c]] = static_cast<std::int32_t>(c);
+  const std::vector<std::int32_t>& cell_of = cell_of_;
+  boundary_current_ = false;
   std::vector<double> diag(n, 0.0);
   double diag_sum = 0;
   for (int j = 0; j < n; ++j) {
@@ -132,16 +134,13 @@ std::vector<double> PressureSolver::elimination_order() const {
   return rank;
 }
 
-void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_pressure,
-                           std::span<const double> volume_rate, const PressureBoundary& bc,
-                           std::span<double> pressure) {
-  if (!prepared()) throw NumericalError("pfv: pressure solve before the system was prepared");
-  const auto nc = static_cast<std::int64_t>(net.cell_count());
-  rhs_.assign(static_cast<std::size_t>(factor_.size()), 0.0);
-#pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
-  for (std::int64_t c = 0; c < nc; ++c) {
-    if (row_[c] < 0) continue;
-    double b = storage_[c] * old_pressure[c] - volume_rate[c];
+void PressureSolver::update_boundary_terms(const PoreNetwork& net, const PressureBoundary& bc) {
+  const auto n = static_cast<std::int64_t>(cell_of_.size());
+  boundary_rhs_.assign(cell_of_.size(), 0.0);
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
+  for (std::int64_t j = 0; j < n; ++j) {
+    const std::size_t c = cell_of_[j];
+    double b = 0;
     for (int f = 0; f < 4; ++f) {
       const std::int32_t e = net.cell_throat[c][f];
       const auto t = static_cast<std::size_t>(e / 2);
@@ -152,15 +151,37 @@ void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_p
       // changes sign seen from b.
       const double jump = throat_pressure_jump(net, t, bc.gradient);
       b += side == 0 ? k * jump : -k * jump;
-      if (row_[other] < 0 && other != static_cast<std::size_t>(c))
-        b += k * known_value(net, other, bc);
+      if (row_[other] < 0 && other != c) b += k * known_value(net, other, bc);
     }
-    rhs_[row_[c]] = b;
+    boundary_rhs_[j] = b;
+  }
+  known_pressure_.assign(row_.size(), 0.0);
+  for (std::size_t c = 0; c < row_.size(); ++c)
+    if (row_[c] < 0) known_pressure_[c] = known_value(net, c, bc);
+  boundary_of_terms_ = bc;
+  boundary_current_ = true;
+}
+
+void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_pressure,
+                           std::span<const double> volume_rate, const PressureBoundary& bc,
+                           std::span<double> pressure) {
+  if (!prepared()) throw NumericalError("pfv: pressure solve before the system was prepared");
+  if (!boundary_current_ || bc.plate_dirichlet != boundary_of_terms_.plate_dirichlet ||
+      bc.plate_pressure != boundary_of_terms_.plate_pressure ||
+      bc.gradient != boundary_of_terms_.gradient)
+    update_boundary_terms(net, bc);
+  const auto n = static_cast<std::int64_t>(cell_of_.size());
+  rhs_.resize(cell_of_.size());
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
+  for (std::int64_t j = 0; j < n; ++j) {
+    const std::size_t c = cell_of_[j];
+    rhs_[j] = storage_[c] * old_pressure[c] - volume_rate[c] + boundary_rhs_[j];
   }
   factor_.solve(rhs_.data(), rhs_.data());
+  const auto nc = static_cast<std::int64_t>(net.cell_count());
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c)
-    pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_value(net, c, bc);
+    pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_pressure_[c];
 }
 
 } // namespace gouge::pfv

@@ -58,6 +58,10 @@ public:
 
 private:
   double known_value(const PoreNetwork& net, std::size_t cell, const PressureBoundary& bc) const;
+  /// The right-hand side's boundary part (imposed pressures and the gradient's
+  /// jumps), per unknown, and every known cell's pressure: fixed until the
+  /// boundary data or the system change.
+  void update_boundary_terms(const PoreNetwork& net, const PressureBoundary& bc);
 
   CholeskyFactor factor_;
   std::vector<std::int32_t> row_; ///< per cell: its unknown's index, -1 when known
@@ -65,6 +69,11 @@ private:
   std::array<bool, 2> dirichlet_{false, false};
   std::int64_t pinned_ = -1;
   std::vector<double> rhs_;
+  std::vector<std::int32_t> cell_of_;  ///< per unknown: its cell
+  std::vector<double> boundary_rhs_;   ///< per unknown
+  std::vector<double> known_pressure_; ///< per cell (used where known)
+  bool boundary_current_ = false;
+  PressureBoundary boundary_of_terms_;
 };
 
 } // namespace gouge::pfv

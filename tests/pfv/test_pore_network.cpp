@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace gouge::pfv {
@@ -13,6 +14,27 @@ namespace {
 
 MeshFrame frame_of(const Scene& s) {
   return mesh_frame_of(s);
+}
+
+// The pore geometry's own atan2 (Cephes' rational approximant) must agree with
+// the library's to round-off over the whole upper half-plane, at every scale:
+// solid angles and sector angles are sums of it, so an error there would be
+// a systematic error in every fluid volume and throat area.
+TEST(PoreGeometry, UpperAtan2MatchesTheLibraryToRoundOff) {
+  double worst = 0;
+  for (int i = 0; i <= 20000; ++i) {
+    const double angle = std::numbers::pi * i / 20000.0;
+    for (double scale : {1e-12, 1e-4, 1.0, 1e6}) {
+      const double y = std::abs(scale * std::sin(angle)), x = scale * std::cos(angle);
+      worst = std::max(worst, std::abs(upper_atan2(y, x) - std::atan2(y, x)));
+    }
+  }
+  EXPECT_LT(worst, 4 * std::numeric_limits<double>::epsilon()); // a few ulp of pi
+  EXPECT_EQ(upper_atan2(0.0, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(upper_atan2(0.0, -1.0), std::numbers::pi);
+  EXPECT_DOUBLE_EQ(upper_atan2(1.0, 0.0), std::numbers::pi / 2);
+  EXPECT_TRUE(std::isnan(upper_atan2(std::nan(""), 1.0)));
+  EXPECT_TRUE(std::isnan(upper_atan2(1.0, std::nan(""))));
 }
 
 // Each periodic family of cells is kept once, and the tetrahedra plus the
