@@ -68,8 +68,13 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
       common_->method[0].ordering = CHOLMOD_GIVEN;
       factor_ = cholmod_analyze_p(m, const_cast<int*>(ordering->data()), nullptr, 0, common_);
       common_->method[0].ordering = CHOLMOD_METIS;
-    } else {
+      if (factor_ && metis_flops_per_unknown_ > 0 &&
+          common_->fl > kGivenOrderingMaxFlops * metis_flops_per_unknown_ * a.n)
+        cholmod_free_factor(&factor_, common_);
+    }
+    if (!factor_) {
       factor_ = cholmod_analyze(m, common_);
+      if (factor_) metis_flops_per_unknown_ = common_->fl / a.n;
     }
     if (analysis_seconds) *analysis_seconds += seconds_since(t0);
     if (!factor_) {

@@ -24,6 +24,11 @@ struct LowerCsc {
 
 class CholeskyFactor {
 public:
+  /// A carried-over ordering is kept while its factorization costs at most this
+  /// much more than METIS's: during fast slip the mesh changes so much between
+  /// remeshes that the carried order's fill can grow tenfold.
+  static constexpr double kGivenOrderingMaxFlops = 1.3;
+
   CholeskyFactor();
   ~CholeskyFactor();
   CholeskyFactor(const CholeskyFactor&) = delete;
@@ -32,7 +37,9 @@ public:
   /// Factorizes A. Throws NumericalError if A is not positive definite.
   /// Adds the wall-clock seconds of the analysis and the numeric factorization.
   /// A new pattern is ordered by METIS, or by `ordering` when given (the
-  /// unknowns in elimination order, e.g. carried over from the previous mesh).
+  /// unknowns in elimination order, e.g. carried over from the previous mesh);
+  /// a given ordering whose factor would need more than kGivenOrderingMaxFlops
+  /// times the flops per unknown of the last METIS factor is dropped for METIS.
   void factorize(const LowerCsc& a, double* analysis_seconds = nullptr,
                  double* factorization_seconds = nullptr,
                  const std::vector<int>* ordering = nullptr);
@@ -40,6 +47,11 @@ public:
   std::vector<int> ordering() const;
   /// x = A^-1 b with the current factor (b and x of size n; they may alias).
   void solve(const double* b, double* x);
+
+  /// The reference of the ordering test (restart state: the test must decide
+  /// the same way after a restart). 0: no METIS factor yet, given orderings kept.
+  double metis_flops_per_unknown() const { return metis_flops_per_unknown_; }
+  void set_metis_flops_per_unknown(double f) { metis_flops_per_unknown_ = f; }
 
   bool ready() const { return factor_ != nullptr && factored_; }
   int size() const { return n_; }
@@ -55,6 +67,7 @@ private:
   int n_ = 0;
   bool factored_ = false;
   std::vector<int> pattern_start_, pattern_row_; ///< pattern of the analysed matrix
+  double metis_flops_per_unknown_ = 0;           ///< of the last METIS analysis
 };
 
 } // namespace gouge::pfv

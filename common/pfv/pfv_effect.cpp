@@ -300,6 +300,7 @@ void PfvEffect::before_forces(Scene& scene) {
   timings_.volume_update += seconds_since(t0);
 
   if (deformed || step - remesh_step_ >= params_.remesh_interval) {
+    if (step - remesh_step_ < params_.remesh_interval) ++timings_.deformation_remeshes;
     remesh(scene);
     now = network_.frame;
     volume_now_ = network_.fluid_volume;
@@ -380,6 +381,7 @@ void PfvEffect::save_state(Scene& scene) const {
   }
   g["pressure"] = real_array(pressure_);
   if (order_.size() == network_.cell_count()) g["ordering"] = real_array(order_);
+  g["ordering_reference_flops"] = real_array({solver_.metis_flops_per_unknown()});
   StateArray steps;
   steps.integer = {remesh_step_, solve_step_, started_ ? 1 : 0,
                    static_cast<std::int64_t>(network_.cell_count()), ordering_age_};
@@ -401,6 +403,8 @@ void PfvEffect::restore(const Scene& scene) {
                     " cells, the rebuilt one has " + std::to_string(network_.cell_count()));
   pressure_ = state_entry(g, "pressure", nc).real;
   if (g.count("ordering")) order_ = state_entry(g, "ordering", nc).real;
+  if (g.count("ordering_reference_flops"))
+    solver_.set_metis_flops_per_unknown(state_entry(g, "ordering_reference_flops", 1).real[0]);
   ordering_age_ = steps[4];
   remesh_step_ = steps[0];
   solve_step_ = steps[1];

@@ -36,6 +36,7 @@ struct PfvTimings {
   double solve = 0;         ///< accumulated over fluid steps
   double forces = 0;        ///< accumulated over fluid steps and steps
   std::int64_t remeshes = 0;
+  std::int64_t deformation_remeshes = 0; ///< of which triggered by the deformation tolerance
   std::int64_t fluid_steps = 0;
   std::int64_t steps = 0;
   double remesh_total() const {

@@ -55,6 +55,9 @@ public:
   std::size_t unknowns() const { return static_cast<std::size_t>(factor_.size()); }
   double factor_nonzeros() const { return factor_.factor_nonzeros(); }
   const std::array<bool, 2>& plate_dirichlet() const { return dirichlet_; }
+  /// The factor's ordering reference (see CholeskyFactor), part of the restart state.
+  double metis_flops_per_unknown() const { return factor_.metis_flops_per_unknown(); }
+  void set_metis_flops_per_unknown(double f) { factor_.set_metis_flops_per_unknown(f); }
 
 private:
   double known_value(const PoreNetwork& net, std::size_t cell, const PressureBoundary& bc) const;

@@ -99,17 +99,24 @@ int main(int argc, char** argv) {
       const double meshes = double(std::max<std::int64_t>(before.remeshes, 1));
       const double remesh = before.remesh_total() / meshes;
       const double fluid_steps = double(after.fluid_steps - before.fluid_steps);
-      std::printf("  pfv parts: volume update %.3f, solve %.3f, forces %.3f ms/step; "
-                  "%.0f fluid solves in %d steps\n",
-                  1e3 * (after.volume_update - before.volume_update) / steps,
-                  1e3 * (after.solve - before.solve) / steps,
-                  1e3 * (after.forces - before.forces) / steps, fluid_steps, steps);
+      std::printf(
+          "  pfv parts: volume update %.3f, solve %.3f, forces %.3f ms/step; "
+          "%.0f fluid solves and %lld remeshes (%lld by deformation) in %d steps\n",
+          1e3 * (after.volume_update - before.volume_update) / steps,
+          1e3 * (after.solve - before.solve) / steps, 1e3 * (after.forces - before.forces) / steps,
+          fluid_steps, static_cast<long long>(after.remeshes - before.remeshes),
+          static_cast<long long>(after.deformation_remeshes - before.deformation_remeshes), steps);
       std::printf("  remesh %.3f s (triangulation %.3f, geometry %.3f, assembly %.3f, analysis "
                   "%.3f, factorization %.3f); every %lld steps: %.3f ms/step amortized\n",
                   remesh, before.triangulation / meshes, before.geometry / meshes,
                   before.assembly / meshes, before.analysis / meshes, before.factorization / meshes,
                   static_cast<long long>(cfg.fluid.remesh_interval),
                   1e3 * remesh / cfg.fluid.remesh_interval);
+      if (after.remeshes > before.remeshes)
+        std::printf("  last remesh in the timed steps %.3f s (triangulation %.3f, geometry %.3f, "
+                    "assembly %.3f, analysis %.3f, factorization %.3f)\n",
+                    after.remesh_total(), after.triangulation, after.geometry, after.assembly,
+                    after.analysis, after.factorization);
       const double amortized = coupled + remesh / cfg.fluid.remesh_interval;
       std::printf("coupled / dry: %.2f (%.2f with the remesh amortized); set-up with the first "
                   "mesh %.2f s; %.1f coupled steps/s\n",
