@@ -7,6 +7,6 @@ target_compile_definitions(gouge_common PUBLIC GOUGE_CODE_VERSION="${GOUGE_GIT_V
                                                CGAL_DISABLE_ROUNDING_MATH_CHECK)
 target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus CLI11::CLI11 CGAL::CGAL
-                      ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY}
+                      ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} BLAS::BLAS
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})

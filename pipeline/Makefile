@@ -23,7 +23,7 @@ FLAGS   := --config $(CONFIG_PATH) --threads $(THREADS) $(foreach s,$(SET),--set
 # Debian 12 packages the build and the tests need (installed only when missing).
 PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
             libsuitesparse-dev libhdf5-dev libvtk9-dev libgtest-dev libtomlplusplus-dev \
-            libcli11-dev libopenblas0-pthread
+            libcli11-dev libblas-dev libopenblas0-pthread
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade python3-h5py
 

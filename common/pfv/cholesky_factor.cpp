@@ -95,10 +95,16 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
     throw NumericalError("pfv: CHOLMOD factorization of the pressure matrix failed (not positive "
                          "definite at column " +
                          std::to_string(factor_->minor) + " of " + std::to_string(a.n) + ")");
+  substitution_.setup(*factor_);
   factored_ = true;
 }
 
 void CholeskyFactor::solve(const double* b, double* x) {
+  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  substitution_.solve(*factor_, b, x);
+}
+
+void CholeskyFactor::cholmod_reference_solve(const double* b, double* x) {
   if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
   cholmod_dense rhs;
   rhs.nrow = static_cast<std::size_t>(n_);

@@ -4,6 +4,8 @@
 // reused for every solve until the next factorize().
 #pragma once
 
+#include "pfv/supernodal_solve.hpp"
+
 #include <cstdint>
 #include <vector>
 
@@ -45,8 +47,13 @@ public:
                  const std::vector<int>* ordering = nullptr);
   /// The elimination order of the current factor: unknown at each position.
   std::vector<int> ordering() const;
-  /// x = A^-1 b with the current factor (b and x of size n; they may alias).
+  /// x = A^-1 b with the current factor (b and x of size n; they may alias),
+  /// by SupernodalSolve: bit-identical on one thread and two.
   void solve(const double* b, double* x);
+  /// The same by CHOLMOD's own cholmod_solve2 (BLAS per supernode, one
+  /// thread): the reference the substitution is tested against.
+  void cholmod_reference_solve(const double* b, double* x);
+  const SupernodalSolve& substitution() const { return substitution_; }
 
   /// The reference of the ordering test (restart state: the test must decide
   /// the same way after a restart). 0: no METIS factor yet, given orderings kept.
@@ -68,6 +75,7 @@ private:
   bool factored_ = false;
   std::vector<int> pattern_start_, pattern_row_; ///< pattern of the analysed matrix
   double metis_flops_per_unknown_ = 0;           ///< of the last METIS analysis
+  SupernodalSolve substitution_;                 ///< the solves, on two cores
 };
 
 } // namespace gouge::pfv

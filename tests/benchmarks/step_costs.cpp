@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
           1e3 * (after.solve - before.solve) / steps, 1e3 * (after.forces - before.forces) / steps,
           fluid_steps, static_cast<long long>(after.remeshes - before.remeshes),
           static_cast<long long>(after.deformation_remeshes - before.deformation_remeshes), steps);
+      std::printf("  factor: %.3g non-zeros, %.0f%% of them in the separators the solve runs on "
+                  "one thread\n",
+                  fluid->factor_nonzeros(), 100 * fluid->serial_factor_share());
       std::printf("  remesh %.3f s (triangulation %.3f, geometry %.3f, assembly %.3f, analysis "
                   "%.3f, factorization %.3f); every %lld steps: %.3f ms/step amortized\n",
                   remesh, before.triangulation / meshes, before.geometry / meshes,

@@ -1,0 +1,260 @@
+#include "pfv/supernodal_solve.hpp"
+
+#include "core/errors.hpp"
+#include "core/parallel.hpp"
+
+#include <algorithm>
+#include <cholmod.h>
+#include <numeric>
+#include <omp.h>
+
+// The reference BLAS interface (Debian's libblas3 or OpenBLAS behind it): the
+// dense kernels of the larger supernodes, as CHOLMOD's own solve uses them.
+extern "C" {
+void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
+            const int* lda, double* x, const int* incx);
+void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
+            const int* lda, const double* x, const int* incx, const double* beta, double* y,
+            const int* incy);
+}
+
+namespace gouge::pfv {
+
+namespace {
+
+/// Below this many values a supernode's block is done by the loops here: a
+/// BLAS call costs more than the arithmetic.
+constexpr long kBlasMinValues = 256;
+
+struct Supernodes {
+  int count;
+  const int* super; ///< first column of each supernode, count + 1
+  const int* pi;    ///< first row index of each supernode in s, count + 1
+  const int* px;    ///< first value of each supernode in x, count + 1
+  const int* s;     ///< row indices, the supernode's own columns first
+  const double* x;  ///< values, one dense column-major block per supernode
+};
+
+Supernodes supernodes_of(const cholmod_factor& f) {
+  if (!f.is_super || f.xtype != CHOLMOD_REAL || f.itype != CHOLMOD_INT)
+    throw NumericalError("pfv: the pressure factor is not a real supernodal factor");
+  return {static_cast<int>(f.nsuper),    static_cast<const int*>(f.super),
+          static_cast<const int*>(f.pi), static_cast<const int*>(f.px),
+          static_cast<const int*>(f.s),  static_cast<const double*>(f.x)};
+}
+
+/// L y = y restricted to supernode k's columns, its updates of the rows below
+/// summed in `work`; those of top rows go to `top_buffer` when given.
+void forward_supernode(const Supernodes& L, int k, double* y, double* work, double* top_buffer,
+                       const std::uint8_t* top_col) {
+  const int k1 = L.super[k], c = L.super[k + 1] - k1;
+  const int m = L.pi[k + 1] - L.pi[k], below = m - c;
+  const double* block = L.x + L.px[k];
+  const int* rows = L.s + L.pi[k];
+  const bool blas = static_cast<long>(m) * c >= kBlasMinValues;
+  if (blas) {
+    const int one = 1;
+    dtrsv_("L", "N", "N", &c, block, &m, y + k1, &one);
+  } else {
+    for (int j = 0; j < c; ++j) {
+      const double* col = block + static_cast<std::ptrdiff_t>(j) * m;
+      const double yj = y[k1 + j] / col[j];
+      y[k1 + j] = yj;
+      for (int i = j + 1; i < c; ++i)
+        y[k1 + i] -= col[i] * yj;
+    }
+  }
+  if (below == 0) return;
+  if (blas) {
+    const int one = 1;
+    const double alpha = 1.0, beta = 0.0;
+    dgemv_("N", &below, &c, &alpha, block + c, &m, y + k1, &one, &beta, work, &one);
+  } else {
+    std::fill(work, work + below, 0.0);
+    for (int j = 0; j < c; ++j) {
+      const double* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m + c;
+      double* __restrict t = work;
+      const double yj = y[k1 + j];
+      for (int i = 0; i < below; ++i)
+        t[i] += col[i] * yj;
+    }
+  }
+  for (int i = 0; i < below; ++i) {
+    const int r = rows[c + i];
+    if (top_buffer && top_col[r])
+      top_buffer[r] += work[i];
+    else
+      y[r] -= work[i];
+  }
+}
+
+/// L' x = y restricted to supernode k's columns, the rows below already final.
+void backward_supernode(const Supernodes& L, int k, double* y, double* work) {
+  const int k1 = L.super[k], c = L.super[k + 1] - k1;
+  const int m = L.pi[k + 1] - L.pi[k], below = m - c;
+  const double* block = L.x + L.px[k];
+  const int* rows = L.s + L.pi[k];
+  for (int i = 0; i < below; ++i)
+    work[i] = y[rows[c + i]];
+  if (static_cast<long>(m) * c >= kBlasMinValues) {
+    const int one = 1;
+    const double alpha = -1.0, beta = 1.0;
+    if (below > 0) dgemv_("T", &below, &c, &alpha, block + c, &m, work, &one, &beta, y + k1, &one);
+    dtrsv_("L", "T", "N", &c, block, &m, y + k1, &one);
+    return;
+  }
+  for (int j = c - 1; j >= 0; --j) {
+    const double* col = block + static_cast<std::ptrdiff_t>(j) * m;
+    const double* below_col = col + c;
+    // Four partial sums in a fixed pattern: the dot product runs at the
+    // adder's throughput, not its latency, and sums the same way every time.
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    int i = 0;
+    for (; i + 4 <= below; i += 4) {
+      s0 += below_col[i] * work[i];
+      s1 += below_col[i + 1] * work[i + 1];
+      s2 += below_col[i + 2] * work[i + 2];
+      s3 += below_col[i + 3] * work[i + 3];
+    }
+    for (; i < below; ++i)
+      s0 += below_col[i] * work[i];
+    for (int q = j + 1; q < c; ++q)
+      s1 += col[q] * y[k1 + q];
+    y[k1 + j] = (y[k1 + j] - ((s0 + s1) + (s2 + s3))) / col[j];
+  }
+}
+
+} // namespace
+
+void SupernodalSolve::setup(const cholmod_factor& factor) {
+  const Supernodes L = supernodes_of(factor);
+  n_ = static_cast<int>(factor.n);
+  const int ns = L.count;
+  std::vector<std::int32_t> column_owner(n_);
+  for (int k = 0; k < ns; ++k)
+    for (int q = L.super[k]; q < L.super[k + 1]; ++q)
+      column_owner[q] = k;
+  // The supernodal elimination tree: the parent holds the first row below the block.
+  std::vector<std::int32_t> parent(ns, -1);
+  std::vector<double> work(ns), subtree(ns);
+  std::size_t widest = 0;
+  for (int k = 0; k < ns; ++k) {
+    const int c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
+    if (m > c) parent[k] = column_owner[L.s[L.pi[k] + c]];
+    work[k] = static_cast<double>(m) * c;
+    widest = std::max<std::size_t>(widest, static_cast<std::size_t>(m - c));
+  }
+  subtree = work;
+  for (int k = 0; k < ns; ++k) // children come before their parent
+    if (parent[k] >= 0) subtree[parent[k]] += subtree[k];
+  std::vector<std::int32_t> child_start(ns + 1, 0), children(ns);
+  for (int k = 0; k < ns; ++k)
+    if (parent[k] >= 0) ++child_start[parent[k] + 1];
+  std::partial_sum(child_start.begin(), child_start.end(), child_start.begin());
+  {
+    std::vector<std::int32_t> fill(child_start.begin(), child_start.end() - 1);
+    for (int k = 0; k < ns; ++k)
+      if (parent[k] >= 0) children[fill[parent[k]]++] = k;
+  }
+
+  // Descend from the roots, always opening the largest subtree, and keep the
+  // frontier whose two-bin split (largest first into the lighter bin) makes
+  // the longest path, max(bin) + top, shortest.
+  std::vector<std::int32_t> frontier;
+  double total = 0;
+  for (int k = 0; k < ns; ++k)
+    if (parent[k] < 0) {
+      frontier.push_back(k);
+      total += subtree[k];
+    }
+  double top = 0, best_cost = total;
+  std::vector<std::int32_t> best_frontier = frontier;
+  std::vector<std::uint8_t> best_bin(frontier.size(), 0);
+  const auto by_size = [&](std::int32_t a, std::int32_t b) {
+    return subtree[a] != subtree[b] ? subtree[a] > subtree[b] : a < b;
+  };
+  for (int round = 0; round < 256 && !frontier.empty(); ++round) {
+    std::sort(frontier.begin(), frontier.end(), by_size);
+    double load[2] = {0, 0};
+    std::vector<std::uint8_t> bin(frontier.size());
+    for (std::size_t q = 0; q < frontier.size(); ++q) {
+      bin[q] = load[1] < load[0] ? 1 : 0;
+      load[bin[q]] += subtree[frontier[q]];
+    }
+    const double cost = std::max(load[0], load[1]) + top;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_frontier = frontier;
+      best_bin = bin;
+    }
+    const std::int32_t open = frontier.front();
+    if (child_start[open] == child_start[open + 1]) break; // a leaf: nothing left to split
+    frontier.erase(frontier.begin());
+    top += work[open];
+    for (int q = child_start[open]; q < child_start[open + 1]; ++q)
+      frontier.push_back(children[q]);
+  }
+
+  std::vector<std::uint8_t> part(ns, 2);
+  std::vector<std::uint8_t> is_frontier(ns, 0);
+  for (std::size_t q = 0; q < best_frontier.size(); ++q) {
+    part[best_frontier[q]] = best_bin[q];
+    is_frontier[best_frontier[q]] = 1;
+  }
+  for (int k = ns - 1; k >= 0; --k) // parents first: a subtree takes its root's set
+    if (!is_frontier[k] && parent[k] >= 0 && part[parent[k]] != 2) part[k] = part[parent[k]];
+  for (auto& s : set_)
+    s.clear();
+  for (int k = 0; k < ns; ++k)
+    set_[part[k]].push_back(k);
+  top_col_.assign(n_, 0);
+  double top_values = 0;
+  for (std::int32_t k : set_[2]) {
+    top_values += work[k];
+    for (int q = L.super[k]; q < L.super[k + 1]; ++q)
+      top_col_[q] = 1;
+  }
+  top_share_ = total > 0 ? top_values / total : 0.0;
+  y_.assign(n_, 0.0);
+  for (int b = 0; b < 2; ++b) {
+    buffer_[b].assign(n_, 0.0);
+    work_[b].assign(std::max<std::size_t>(widest, 1), 0.0);
+  }
+}
+
+void SupernodalSolve::solve(const cholmod_factor& factor, const double* b, double* x) {
+  const Supernodes L = supernodes_of(factor);
+  if (static_cast<int>(factor.n) != n_ || static_cast<int>(top_col_.size()) != n_)
+    throw NumericalError("pfv: supernodal solve used before its setup");
+  const int* perm = static_cast<const int*>(factor.Perm);
+  double* y = y_.data();
+  for (int k = 0; k < n_; ++k)
+    y[k] = b[perm ? perm[k] : k];
+  for (std::int32_t k : set_[2])
+    for (int q = L.super[k]; q < L.super[k + 1]; ++q)
+      buffer_[0][q] = buffer_[1][q] = 0.0;
+
+  const int team = n_ >= min_parallel_items() && omp_get_max_threads() >= 2 ? 2 : 1;
+  // Forward: the two sets (side by side), then the top with their buffered updates.
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+  for (int s = 0; s < 2; ++s)
+    for (std::int32_t k : set_[s])
+      forward_supernode(L, k, y, work_[s].data(), buffer_[s].data(), top_col_.data());
+  for (std::int32_t k : set_[2])
+    for (int q = L.super[k]; q < L.super[k + 1]; ++q)
+      y[q] = (y[q] - buffer_[0][q]) - buffer_[1][q];
+  for (std::int32_t k : set_[2])
+    forward_supernode(L, k, y, work_[0].data(), nullptr, nullptr);
+  // Backward: the top, then the two sets (side by side), each from its roots down.
+  for (auto it = set_[2].rbegin(); it != set_[2].rend(); ++it)
+    backward_supernode(L, *it, y, work_[0].data());
+#pragma omp parallel for schedule(static, 1) num_threads(team)
+  for (int s = 0; s < 2; ++s)
+    for (auto it = set_[s].rbegin(); it != set_[s].rend(); ++it)
+      backward_supernode(L, *it, y, work_[s].data());
+
+  for (int k = 0; k < n_; ++k)
+    x[perm ? perm[k] : k] = y[k];
+}
+
+} // namespace gouge::pfv
