@@ -92,6 +92,9 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
 /// within a few percent and saves the ordering's cost (most of the analysis).
 constexpr std::int64_t kOrderingRefresh = 10;
 
+/// Fluid steps in a row at which a failed remesh is put off before it is an error.
+constexpr std::int64_t kMaxRemeshRetries = 100;
+
 } // namespace
 
 double fluid_bulk_modulus(const FluidParams& p) {
@@ -232,10 +235,22 @@ void PfvEffect::carry_order(const PoreNetwork& old_net) {
   order_ = std::move(order);
 }
 
-void PfvEffect::remesh(const Scene& scene) {
-  PoreNetwork old = std::move(network_);
+bool PfvEffect::remesh(const Scene& scene) {
   NetworkBuildTimes times;
-  network_ = build_pore_network(reference_frame(scene), network_options(params_), &times);
+  PoreNetwork built;
+  try {
+    built = build_pore_network(reference_frame(scene), network_options(params_), &times);
+  } catch (const NumericalError& e) {
+    ++timings_.remesh_retries;
+    if (++failed_remeshes_ > kMaxRemeshRetries)
+      throw NumericalError("step " + std::to_string(scene.clock.step) + ": " + e.what() +
+                           " (the remesh failed at " + std::to_string(failed_remeshes_) +
+                           " fluid steps in a row)");
+    return false;
+  }
+  failed_remeshes_ = 0;
+  PoreNetwork old = std::move(network_);
+  network_ = std::move(built);
   timings_.triangulation = times.triangulation;
   timings_.geometry = times.geometry;
   timings_.assembly = timings_.analysis = timings_.factorization = 0;
@@ -252,6 +267,7 @@ void PfvEffect::remesh(const Scene& scene) {
   compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
   system_dirty_ = true;
   remesh_step_ = scene.clock.step;
+  return true;
 }
 
 void PfvEffect::before_forces(Scene& scene) {
@@ -300,10 +316,12 @@ void PfvEffect::before_forces(Scene& scene) {
   timings_.volume_update += seconds_since(t0);
 
   if (deformed || step - remesh_step_ >= params_.remesh_interval) {
-    if (step - remesh_step_ < params_.remesh_interval) ++timings_.deformation_remeshes;
-    remesh(scene);
-    now = network_.frame;
-    volume_now_ = network_.fluid_volume;
+    const bool by_deformation = step - remesh_step_ < params_.remesh_interval;
+    if (remesh(scene)) {
+      if (by_deformation) ++timings_.deformation_remeshes;
+      now = network_.frame;
+      volume_now_ = network_.fluid_volume;
+    }
   }
 
   if (system_dirty_ || dt != factored_dt_) {
@@ -386,6 +404,9 @@ void PfvEffect::save_state(Scene& scene) const {
   steps.integer = {remesh_step_, solve_step_, started_ ? 1 : 0,
                    static_cast<std::int64_t>(network_.cell_count()), ordering_age_};
   g["steps"] = steps;
+  StateArray failures;
+  failures.integer = {failed_remeshes_};
+  g["remesh_failures"] = failures;
   scene.state["fluid"] = std::move(g);
 }
 
@@ -406,6 +427,8 @@ void PfvEffect::restore(const Scene& scene) {
   if (g.count("ordering_reference_flops"))
     solver_.set_metis_flops_per_unknown(state_entry(g, "ordering_reference_flops", 1).real[0]);
   ordering_age_ = steps[4];
+  if (g.count("remesh_failures"))
+    failed_remeshes_ = state_entry(g, "remesh_failures", 1).integer[0];
   remesh_step_ = steps[0];
   solve_step_ = steps[1];
   started_ = steps[2] != 0;

@@ -6,6 +6,12 @@
 // elapsed time, with dV/dt from the fluid volumes at the two ends of it; at the
 // forces hook it adds the fluid forces of the latest pressure field (SI eq. 9).
 //
+// A remesh whose triangulation cannot be made periodic (an image of a sphere
+// that rounds differently from its original in a near-degenerate spot: rare,
+// seen once in a fast-slip paper run) keeps the old network and is retried at
+// the next fluid step, when the spheres have moved; only kMaxRemeshRetries
+// failures in a row are an error.
+//
 // Boundaries: both plates no-flux by default; set_plate_pressure() imposes a
 // pressure on the cells touching a plate. Restart: save_state() writes
 // everything needed to continue bit-identically into scene.state["fluid"], and
@@ -37,6 +43,7 @@ struct PfvTimings {
   double forces = 0;        ///< accumulated over fluid steps and steps
   std::int64_t remeshes = 0;
   std::int64_t deformation_remeshes = 0; ///< of which triggered by the deformation tolerance
+  std::int64_t remesh_retries = 0;       ///< remeshes put off by a step (see PfvEffect::remesh)
   std::int64_t fluid_steps = 0;
   std::int64_t steps = 0;
   double remesh_total() const {
@@ -92,7 +99,10 @@ public:
 
 private:
   MeshFrame frame_of(const Scene& scene, const MeshFrame& reference) const;
-  void remesh(const Scene& scene);
+  /// Rebuilds the network from the scene; false (old network kept) when the
+  /// triangulation cannot be made periodic at this step, up to kMaxRemeshRetries
+  /// fluid steps in a row.
+  bool remesh(const Scene& scene);
   void carry_pressure(const PoreNetwork& old_network, const std::vector<double>& old_pressure);
   void carry_order(const PoreNetwork& old_network);
   void update_forces();
@@ -114,6 +124,7 @@ private:
   std::vector<double> last_volume_; ///< fluid volumes at the last fluid step
   MeshFrame last_frame_;            ///< positions at the last fluid step (continuous)
   std::int64_t remesh_step_ = 0;
+  std::int64_t failed_remeshes_ = 0; ///< consecutive failed attempts (restart state)
   std::int64_t solve_step_ = 0;
   bool started_ = false;
 
