@@ -1,9 +1,10 @@
 // gouge-shear on a tiny sample: glue, servo, a friction that rises and settles, and a
 // deterministic result across thread counts and resumes.
+#include "../support/stage_runner.hpp"
 #include "io/checkpoint.hpp"
 #include "io/time_series.hpp"
 #include "scene_compare.hpp"
-#include "../support/stage_runner.hpp"
+#include "thread_runs.hpp"
 
 #include <fstream>
 #include <gtest/gtest.h>
@@ -134,21 +135,11 @@ TEST(Shear, GluedParticlesMoveWithTheirPlate) {
 
 // Same input and config: identical checkpoints with 1 and 2 threads.
 TEST(Shear, DeterministicAcrossThreads) {
-  const auto dir = scratch_dir("shear-determinism");
-  setenv("GOUGE_MIN_PARALLEL_ITEMS", "1", 1);
-  setenv("OMP_WAIT_POLICY", "passive", 1); // tests run side by side: do not spin
-  const std::string base = "--config " + kConfig + " --in " + compacted() +
-                           " --quiet --set shear.max_steps=3000 --set shear.velocity=0.2";
-  for (int t : {1, 2})
-    ASSERT_EQ(run_program("shear",
-                          base + " --threads " + std::to_string(t) + " --out " +
-                              (dir / ("t" + std::to_string(t) + ".h5")).string(),
-                          dir)
-                  .exit_code,
-              0);
-  unsetenv("GOUGE_MIN_PARALLEL_ITEMS");
-  unsetenv("OMP_WAIT_POLICY");
-  CheckpointInfo a, b;
-  expect_same_state(read_checkpoint((dir / "t1.h5").string(), &a, {}),
-                    read_checkpoint((dir / "t2.h5").string(), &b, {}));
+  const ThreadRuns r =
+      run_on_one_and_two_threads("shear",
+                                 "--config " + kConfig + " --in " + compacted() +
+                                     " --quiet --set shear.max_steps=3000 --set shear.velocity=0.2",
+                                 "shear-determinism");
+  ASSERT_FALSE(r.one.particles.size() == 0);
+  expect_same_state(r.one, r.two);
 }
