@@ -10,3 +10,7 @@ target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} BLAS::BLAS
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
+# The AVX2 contact batch is chosen at run time (dem/contact_batch.cpp), so only its own
+# file may use AVX2; no FMA contraction, so its lanes round exactly as the SSE2 path's.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")

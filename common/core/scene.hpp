@@ -53,10 +53,11 @@ struct PeriodicCell {
     return d;
   }
   Vec3 inverse_size() const { return size.cwiseInverse(); }
-  /// Position brought into [0, L) along x and z.
+  /// Position brought into [0, L) along x and z. A coordinate already inside (nearly
+  /// every call, once per particle and step) is left as it is, without the divide.
   Vec3 wrap(Vec3 p) const {
-    p.x() -= size.x() * std::floor(p.x() / size.x());
-    p.z() -= size.z() * std::floor(p.z() / size.z());
+    if (!(p.x() >= 0 && p.x() < size.x())) p.x() -= size.x() * std::floor(p.x() / size.x());
+    if (!(p.z() >= 0 && p.z() < size.z())) p.z() -= size.z() * std::floor(p.z() / size.z());
     return p;
   }
   double area() const { return size.x() * size.z(); }

@@ -1,5 +1,6 @@
 #include "dem/contact_effect.hpp"
 #include "core/parallel.hpp"
+#include "dem/contact_batch.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -82,12 +83,12 @@ void ContactEffect::rebuild(Scene& scene) {
     first_contact_[p + 1] += first_contact_[p];
     gather_offsets_[p + 1] += gather_offsets_[p];
   }
-  // Slots: per particle j its contacts (i, j) in list order, then the plate contacts.
-  result_slot_.resize(pairs_.size());
+  // Per particle j its contacts (i, j) in list order.
+  gather_contacts_.resize(gather_offsets_[n]);
   std::vector<std::int32_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
-  std::int32_t plate_slot = gather_offsets_[n];
   for (std::size_t k = 0; k < pairs_.size(); ++k)
-    result_slot_[k] = pairs_[k].second >= 0 ? fill[pairs_[k].second]++ : plate_slot++;
+    if (pairs_[k].second >= 0)
+      gather_contacts_[fill[pairs_[k].second]++] = static_cast<std::int32_t>(k);
 }
 
 void ContactEffect::add_forces(Scene& scene) {
@@ -136,8 +137,7 @@ void ContactEffect::add_forces(Scene& scene) {
       }
     };
     auto flush = [&] {
-      if (batch.size % 2) batch.pad_lane(batch.size);
-      batch.size += batch.size % 2;
+      batch.pad();
       update_contact_batch(batch, ratio, tan_phi, dt);
       for (int e = 0; e < order_size; ++e) {
         const std::int32_t k = order_k[e];
@@ -157,7 +157,7 @@ void ContactEffect::add_forces(Scene& scene) {
         const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
         fi -= force;
         ti -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
-        JSideResult& r = results_[result_slot_[k]];
+        JSideResult& r = results_[k];
         r.force = force;
         r.torque = Vec3(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
       }
@@ -186,7 +186,7 @@ void ContactEffect::add_forces(Scene& scene) {
         if (dist2 >= reach * reach) {
           if (c.touching) { // contact lost: no force, no history (new pairs start at 0)
             c = Contact{c.i, c.j};
-            results_[result_slot_[k]] = JSideResult{};
+            results_[k] = JSideResult{};
           }
           continue;
         }
@@ -213,7 +213,7 @@ void ContactEffect::add_forces(Scene& scene) {
         if (gap >= ri) {
           if (c.touching) {
             c = Contact{c.i, c.j};
-            results_[result_slot_[k]] = JSideResult{};
+            results_[k] = JSideResult{};
           }
           continue;
         }
@@ -225,7 +225,7 @@ void ContactEffect::add_forces(Scene& scene) {
         kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
         kin.spin_sum = wi;
         const ContactResult res = update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
-        JSideResult& r = results_[result_slot_[k]];
+        JSideResult& r = results_[k];
         r.force = res.force;
         r.torque = -arm_j * res.moment_dir;
         plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
@@ -247,7 +247,7 @@ void ContactEffect::add_forces(Scene& scene) {
   for (std::ptrdiff_t j = 0; j < n; ++j) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
-      const JSideResult& r = results_[e];
+      const JSideResult& r = results_[gather_contacts_[e]];
       f += r.force;
       t += r.torque;
     }
@@ -256,7 +256,7 @@ void ContactEffect::add_forces(Scene& scene) {
   }
   for (std::size_t p = 0; p < plate_contacts_.size(); ++p)
     scene.plates[contacts[plate_contacts_[p]].j == kBottomPlateIndex ? kBottom : kTop].force +=
-        results_[gather_offsets_[n] + p].force;
+        results_[plate_contacts_[p]].force;
   timings_.gather += now() - t1;
 }
 

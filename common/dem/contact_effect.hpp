@@ -13,7 +13,7 @@ namespace gouge {
 
 struct ContactEffectParams {
   ContactLawParams law;
-  double skin_factor = 0.3; ///< Verlet skin as a fraction of the smallest radius
+  double skin_factor = 0.15; ///< Verlet skin as a fraction of the smallest radius
 };
 
 /// Wall time spent in each part of the effect (s), for benchmarks.
@@ -55,7 +55,7 @@ private:
   /// (slots gather_offsets_[j] .. gather_offsets_[j + 1]), then the plate contacts in the
   /// order of plate_contacts_. result_slot_[k] is contact k's slot.
   std::vector<JSideResult> results_;
-  std::vector<std::int32_t> result_slot_;
+  std::vector<std::int32_t> gather_contacts_;
   /// Per particle, what the law reads of it, copied once per step: partner j's data in two
   /// adjacent cache lines instead of four scattered arrays.
   struct BodyState {

@@ -12,12 +12,14 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   const double limit2 = 0.25 * params_.skin * params_.skin;
   const auto& pos = scene.particles.position;
   const std::size_t n = pos.size();
+  const Vec3 inverse = scene.cell.inverse_size();
   int exceeded = 0;
 #pragma omp parallel for schedule(static)                                                          \
     reduction(|                                                                                    \
               : exceeded) if (std::ptrdiff_t(n) >= min_parallel_items())
   for (std::size_t p = 0; p < n; ++p) {
-    if (scene.cell.shortest(pos[p] - reference_positions_[p]).squaredNorm() > limit2) exceeded = 1;
+    if (scene.cell.shortest(pos[p] - reference_positions_[p], inverse).squaredNorm() > limit2)
+      exceeded = 1;
   }
   if (exceeded) return true;
   for (int k = 0; k < 2; ++k)
