@@ -10,7 +10,8 @@ target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} BLAS::BLAS
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
-# The AVX2 contact batch is chosen at run time (dem/contact_batch.cpp), so only its own
-# file may use AVX2; no FMA contraction, so its lanes round exactly as the SSE2 path's.
+# The AVX2 kernels (core/simd_lanes.hpp) are chosen at run time, so only their own files
+# may use AVX2; no FMA contraction, so their lanes round exactly as the SSE2 path's.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")

@@ -7,6 +7,8 @@
 // multiply-add), so both paths give results bit-identical to the one-contact law.
 #pragma once
 
+#include "core/simd.hpp"
+
 namespace gouge {
 
 /// Inputs and outputs of update_contact_batch, lane by lane: the kinematics of the contact
@@ -50,17 +52,14 @@ struct ContactBatch {
 };
 
 /// The instruction set a batch is evaluated with.
-enum class ContactLanes { sse2, avx2 };
-
-/// AVX2 when this processor has it, otherwise SSE2.
-ContactLanes best_contact_lanes();
+using ContactLanes = simd::Lanes;
 
 /// update_contact on every lane of b (inputs → outputs), b.size a multiple of
 /// ContactBatch::kLaneGroup; the stored contact state is left to the caller, which writes
 /// the outputs back in contact order.
 void update_contact_batch(ContactBatch& b, double stiffness_ratio, double tan_phi, double dt);
 
-/// The same with a chosen instruction set (avx2 only where best_contact_lanes() says so).
+/// The same with a chosen instruction set (avx2 only where simd::best_lanes() says so).
 void update_contact_batch(ContactLanes lanes, ContactBatch& b, double stiffness_ratio,
                           double tan_phi, double dt);
 

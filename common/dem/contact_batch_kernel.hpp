@@ -1,46 +1,24 @@
 // The body of update_contact_batch, written once for any lane width. Included only by
 // contact_batch.cpp (SSE2) and contact_batch_avx2.cpp (AVX2), each with its own lane type
 // declared in an anonymous namespace, so the two instantiations never merge at link time.
-// Lanes provides: V, width, load, store, splat, zero, sqrt, greater, not_equal, select.
 #pragma once
 
+#include "core/simd_lanes.hpp"
 #include "dem/contact_batch.hpp"
 
 namespace gouge::contact_batch_kernel {
 
-/// Three lanes' worth of vectors (the lane type is named through Lanes: a vector type as a
-/// template argument would lose its attributes).
-template <class Lanes>
-struct V3 {
-  typename Lanes::V x, y, z;
-};
-// Eigen's order of operations for Vector3d: dot sums (x + y) + z; cross as in OrthoMethods.
-template <class L>
-[[gnu::always_inline]] inline typename L::V dot(const V3<L>& a, const V3<L>& b) {
-  return (a.x * b.x + a.y * b.y) + a.z * b.z;
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> cross(const V3<L>& a, const V3<L>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> scale(typename L::V s, const V3<L>& a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> add(const V3<L>& a, const V3<L>& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> sub(const V3<L>& a, const V3<L>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
+using simd::add;
+using simd::cross;
+using simd::dot;
+using simd::scale;
+using simd::sub;
 
 template <class Lanes>
 [[gnu::always_inline]] inline void update(ContactBatch& b, double stiffness_ratio, double tan_phi,
                                           double dt) {
   using V = typename Lanes::V;
-  using W = V3<Lanes>;
+  using W = simd::V3<Lanes>;
   auto load3 = [](const double* x, const double* y, const double* z, int l) {
     return W{Lanes::load(x + l), Lanes::load(y + l), Lanes::load(z + l)};
   };

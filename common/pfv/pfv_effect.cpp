@@ -1,4 +1,5 @@
 #include "pfv/pfv_effect.hpp"
+#include "pfv/cell_volume_batch.hpp"
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
@@ -79,11 +80,39 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
   const auto nc = static_cast<std::int64_t>(net.cell_count());
   fluid.resize(nc);
   if (region) region->resize(nc);
+  // Groups of consecutive cells: a group of interior cells goes through the batched
+  // kernel, any other cell through cell_volume (both give the same bits).
+  constexpr int kGroup = CellVolumeBatch::capacity;
+  const std::int64_t groups = (nc + kGroup - 1) / kGroup;
+  const auto& cells = net.topology.cells;
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
-  for (std::int64_t c = 0; c < nc; ++c) {
-    const CellVolume v = cell_volume(frame, net.topology.cells[c], min_fluid_fraction);
-    fluid[c] = v.fluid;
-    if (region) (*region)[c] = v.signed_region;
+  for (std::int64_t g = 0; g < groups; ++g) {
+    const std::int64_t first = g * kGroup, last = std::min(nc, first + kGroup);
+    bool interior = last - first == kGroup;
+    for (std::int64_t c = first; c < last && interior; ++c)
+      for (const MeshVertex& v : cells[c])
+        interior = interior && !v.is_plate();
+    if (!interior) {
+      for (std::int64_t c = first; c < last; ++c) {
+        const CellVolume v = cell_volume(frame, cells[c], min_fluid_fraction);
+        fluid[c] = v.fluid;
+        if (region) (*region)[c] = v.signed_region;
+      }
+      continue;
+    }
+    CellVolumeBatch batch;
+    for (int l = 0; l < kGroup; ++l)
+      for (int k = 0; k < 4; ++k) {
+        const MeshVertex& v = cells[first + l][k];
+        const Vec3 x = frame.vertex_position(v);
+        batch.x[k][l] = x.x(), batch.y[k][l] = x.y(), batch.z[k][l] = x.z();
+        batch.r[k][l] = frame.radius[v.particle];
+      }
+    interior_cell_volumes(batch, min_fluid_fraction);
+    for (int l = 0; l < kGroup; ++l) {
+      fluid[first + l] = batch.fluid[l];
+      if (region) (*region)[first + l] = batch.signed_region[l];
+    }
   }
 }
 

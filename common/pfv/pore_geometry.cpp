@@ -9,14 +9,7 @@ namespace gouge::pfv {
 double upper_atan2(double y, double x) {
   // Cephes' atan (S. L. Moshier): reduction of the ratio to [0, tan(pi/8)] and
   // the degree 4/5 rational approximant x + x^3 P(x^2) / Q(x^2) there.
-  constexpr double kP[5] = {-8.750608600031904122785e-1, -1.615753718733365076637e1,
-                            -7.500855792314704667340e1, -1.228866684490136173410e2,
-                            -6.485021904942025371773e1};
-  constexpr double kQ[5] = {2.485846490142306297962e1, 1.650270098316988542046e2,
-                            4.328810604912902668951e2, 4.853903996359136964868e2,
-                            1.945506571482613964425e2};
-  constexpr double kTanPi8 = 0.41421356237309504880;
-  constexpr double kPi = 3.14159265358979323846;
+  using namespace cephes_atan;
   const double ax = std::abs(x);
   const bool steep = y > ax; // the angle to the x axis is above pi/4: take its complement
   const double num = steep ? ax : y, den = steep ? y : ax;

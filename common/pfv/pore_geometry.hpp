@@ -5,6 +5,7 @@
 // the plate plane (the limit of an infinitely large plate sphere).
 #pragma once
 
+#include "pfv/cephes_atan.hpp"
 #include "pfv/pore_network.hpp"
 
 #include <array>

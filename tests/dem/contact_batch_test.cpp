@@ -122,6 +122,6 @@ TEST(ContactBatch, Sse2LanesMatchTheOneContactLawBitForBit) {
 }
 
 TEST(ContactBatch, Avx2LanesMatchTheOneContactLawBitForBit) {
-  if (best_contact_lanes() != ContactLanes::avx2) GTEST_SKIP() << "no AVX2 on this processor";
+  if (simd::best_lanes() != ContactLanes::avx2) GTEST_SKIP() << "no AVX2 on this processor";
   check_lanes(ContactLanes::avx2);
 }

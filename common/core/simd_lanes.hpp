@@ -1,0 +1,94 @@
+// Lane types for kernels written once for several instruction sets (contact batch, cell
+// volumes): SSE2 (2 doubles) everywhere, AVX2 (4 doubles) in the files compiled with
+// -mavx2 (see common/CMakeLists.txt), chosen at run time by best_lanes(). The
+// types are in an anonymous namespace on purpose: each file that instantiates a kernel
+// with them gets its own copy, so an AVX2 instantiation can never be merged at link time
+// into a caller on the SSE2 path. No fused multiply-add anywhere: every lane rounds as
+// the scalar code does.
+#pragma once
+
+#include "core/simd.hpp"
+
+#include <immintrin.h>
+
+namespace gouge::simd {
+
+namespace {
+
+struct Sse2 {
+  using V = __m128d;
+  static constexpr int width = 2;
+  static V load(const double* p) { return _mm_load_pd(p); }
+  static void store(double* p, V v) { _mm_store_pd(p, v); }
+  static V splat(double a) { return _mm_set1_pd(a); }
+  static V zero() { return _mm_setzero_pd(); }
+  static V sqrt(V a) { return _mm_sqrt_pd(a); }
+  static V abs(V a) { return _mm_andnot_pd(_mm_set1_pd(-0.0), a); }
+  static V greater(V a, V b) { return _mm_cmpgt_pd(a, b); }
+  static V less(V a, V b) { return _mm_cmplt_pd(a, b); }
+  static V equal(V a, V b) { return _mm_cmpeq_pd(a, b); }
+  static V not_equal(V a, V b) { return _mm_cmpneq_pd(a, b); }
+  static V both(V a, V b) { return _mm_and_pd(a, b); }
+  static V negate(V mask) { return _mm_xor_pd(mask, _mm_castsi128_pd(_mm_set1_epi32(-1))); }
+  /// mask ? a : b, lane by lane (mask all ones or all zeros).
+  static V select(V mask, V a, V b) {
+    return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+  }
+};
+
+#if defined(__AVX2__)
+struct Avx2 {
+  using V = __m256d;
+  static constexpr int width = 4;
+  static V load(const double* p) { return _mm256_load_pd(p); }
+  static void store(double* p, V v) { _mm256_store_pd(p, v); }
+  static V splat(double a) { return _mm256_set1_pd(a); }
+  static V zero() { return _mm256_setzero_pd(); }
+  static V sqrt(V a) { return _mm256_sqrt_pd(a); }
+  static V abs(V a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
+  static V greater(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_GT_OS); }
+  static V less(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_LT_OS); }
+  static V equal(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
+  static V not_equal(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
+  static V both(V a, V b) { return _mm256_and_pd(a, b); }
+  static V negate(V mask) {
+    return _mm256_xor_pd(mask, _mm256_castsi256_pd(_mm256_set1_epi32(-1)));
+  }
+  /// mask ? a : b, lane by lane (mask all ones or all zeros).
+  static V select(V mask, V a, V b) {
+    return _mm256_or_pd(_mm256_and_pd(mask, a), _mm256_andnot_pd(mask, b));
+  }
+};
+#endif
+
+} // namespace
+/// Three vectors of lanes, one per component (the lane type is named through its lane set:
+/// a vector type as a template argument would lose its attributes).
+template <class L>
+struct V3 {
+  typename L::V x, y, z;
+};
+// Eigen's order of operations for Vector3d, so that lanes round as the scalar code: sums
+// (x + y) + z; cross as in OrthoMethods.
+template <class L>
+[[gnu::always_inline]] inline typename L::V dot(const V3<L>& a, const V3<L>& b) {
+  return (a.x * b.x + a.y * b.y) + a.z * b.z;
+}
+template <class L>
+[[gnu::always_inline]] inline V3<L> cross(const V3<L>& a, const V3<L>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class L>
+[[gnu::always_inline]] inline V3<L> scale(typename L::V s, const V3<L>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class L>
+[[gnu::always_inline]] inline V3<L> add(const V3<L>& a, const V3<L>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class L>
+[[gnu::always_inline]] inline V3<L> sub(const V3<L>& a, const V3<L>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+
+} // namespace gouge::simd
