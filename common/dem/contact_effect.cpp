@@ -115,8 +115,18 @@ void ContactEffect::add_forces(Scene& scene) {
       const Vec3& x = P.position[p];
       bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
     }
-    const std::ptrdiff_t i_begin = n * omp_get_thread_num() / omp_get_num_threads();
-    const std::ptrdiff_t i_end = n * (omp_get_thread_num() + 1) / omp_get_num_threads();
+    // Ranges of equal contact counts (the work), cut at particle boundaries.
+    const auto range_start = [&](int t) -> std::ptrdiff_t {
+      const std::int64_t target =
+          static_cast<std::int64_t>(first_contact_[n]) * t / omp_get_num_threads();
+      return std::lower_bound(first_contact_.begin(), first_contact_.begin() + n, target) -
+             first_contact_.begin();
+    };
+    const std::ptrdiff_t i_begin =
+        omp_get_thread_num() == 0 ? 0 : range_start(omp_get_thread_num());
+    const std::ptrdiff_t i_end = omp_get_thread_num() + 1 == omp_get_num_threads()
+                                     ? n
+                                     : range_start(omp_get_thread_num() + 1);
     ContactBatch batch;
     // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
     std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
