@@ -115,18 +115,17 @@ void ContactEffect::add_forces(Scene& scene) {
       const Vec3& x = P.position[p];
       bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
     }
-    // Ranges of equal contact counts (the work), cut at particle boundaries.
+    // Ranges of equal contact counts (the work), cut at particle boundaries; the last
+    // range runs to n whatever contacts its tail particles have.
+    const int threads = omp_get_num_threads();
     const auto range_start = [&](int t) -> std::ptrdiff_t {
-      const std::int64_t target =
-          static_cast<std::int64_t>(first_contact_[n]) * t / omp_get_num_threads();
+      if (t == threads) return n;
+      const std::int64_t target = static_cast<std::int64_t>(first_contact_[n]) * t / threads;
       return std::lower_bound(first_contact_.begin(), first_contact_.begin() + n, target) -
              first_contact_.begin();
     };
-    const std::ptrdiff_t i_begin =
-        omp_get_thread_num() == 0 ? 0 : range_start(omp_get_thread_num());
-    const std::ptrdiff_t i_end = omp_get_thread_num() + 1 == omp_get_num_threads()
-                                     ? n
-                                     : range_start(omp_get_thread_num() + 1);
+    const std::ptrdiff_t i_begin = range_start(omp_get_thread_num());
+    const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1);
     ContactBatch batch;
     // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
     std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];

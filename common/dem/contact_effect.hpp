@@ -50,11 +50,10 @@ private:
     Vec3 force = Vec3::Zero();  ///< N
     Vec3 torque = Vec3::Zero(); ///< N m (zero for a plate)
   };
-  /// Stored in gather order, so pass 2 reads them in sequence (the scattered side is the
-  /// write in pass 1, which does not stall): first the particle contacts grouped by j
-  /// (slots gather_offsets_[j] .. gather_offsets_[j + 1]), then the plate contacts in the
-  /// order of plate_contacts_. result_slot_[k] is contact k's slot.
+  /// Per contact k, in list order: pass 1 writes them in sequence.
   std::vector<JSideResult> results_;
+  /// Particle j's contacts (i, j) in list order, at gather_offsets_[j] ..
+  /// gather_offsets_[j + 1]: pass 2 reads results_ through them.
   std::vector<std::int32_t> gather_contacts_;
   /// Per particle, what the law reads of it, copied once per step: partner j's data in two
   /// adjacent cache lines instead of four scattered arrays.

@@ -12,8 +12,8 @@
 namespace gouge::pfv {
 namespace {
 
-/// Random tetrahedra of every shape (regular-ish, slivers, caps with a solid angle above
-/// 2π/... at one vertex, flat and repeated vertices) over periodic images.
+/// Random tetrahedra of every shape (well-shaped, slivers, caps whose apex sees nearly a
+/// half-space, flat and repeated vertices) over periodic images.
 struct Cells {
   MeshFrame frame;
   std::vector<std::array<MeshVertex, 4>> cells;
