@@ -109,6 +109,12 @@ void read_fluid(TableReader r, FluidParams& p) {
   p.solve_interval = r.integer("solve_interval", p.solve_interval, 1);
   p.min_fluid_fraction = r.number("min_fluid_fraction", p.min_fluid_fraction, {0, 1, true, true});
   p.viscous_shear = r.boolean("viscous_shear", p.viscous_shear);
+  const std::string precision =
+      r.string("solve_precision", p.mixed_precision_solve ? "mixed" : "double");
+  if (precision != "double" && precision != "mixed")
+    r.fail("solve_precision", "must be \"double\" or \"mixed\", not \"" + precision + "\"");
+  p.mixed_precision_solve = precision == "mixed";
+  p.solve_tolerance = r.number("solve_tolerance", p.solve_tolerance, {0, 1e-6, false, true});
   r.finish();
 }
 

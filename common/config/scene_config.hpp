@@ -29,7 +29,7 @@ struct MaterialParams {               // [material]
 struct TimeParams {                 // [time]
   double step_factor = 0.5;         ///< dt = f * min r sqrt(rho / E)
   bool allow_unstable_step = false; ///< accept f > 1 (above the critical estimate)
-  double max_overlap_ratio = 0.2;   ///< an input overlap above this × the smaller radius is refused
+  double max_overlap_ratio = 0.2; ///< an input overlap above this × the smaller radius is refused
 };
 
 struct PlateServoParams {    // [plate_servo], vertical servo of the top plate on sigma_n
@@ -79,6 +79,12 @@ struct FluidParams {                   // [fluid], the pfv effect
   std::int64_t solve_interval = 1;  ///< DEM steps per fluid step
   double min_fluid_fraction = 0.01; ///< floor of V_f / V_tet
   bool viscous_shear = false;       ///< add the viscous shear force (SI eq. 9, third term)
+  /// Pressure solve ([fluid].solve_precision): false ("double") = one
+  /// double-precision substitution per fluid step; true ("mixed") = refinement
+  /// from the previous pressures by a single-precision copy of the factor until
+  /// the componentwise backward error is at most solve_tolerance.
+  bool mixed_precision_solve = true;
+  double solve_tolerance = 1e-8; ///< componentwise backward error of the mixed solve
 };
 
 struct ShearStressServoParams { // [shear_stress_servo], PI servo of the top plate's x velocity

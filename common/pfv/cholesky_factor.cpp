@@ -52,6 +52,7 @@ std::vector<int> CholeskyFactor::ordering() const {
 void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
                                double* factorization_seconds, const std::vector<int>* ordering) {
   factored_ = false;
+  substitution_.release_single();
   const auto nnz = static_cast<std::size_t>(a.column_start[a.n]);
   cholmod_sparse* m = cholmod_allocate_sparse(a.n, a.n, nnz, 1, 1, -1, CHOLMOD_REAL, common_);
   if (!m) throw NumericalError("pfv: CHOLMOD: cannot allocate the pressure matrix");
@@ -96,12 +97,18 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
                          "definite at column " +
                          std::to_string(factor_->minor) + " of " + std::to_string(a.n) + ")");
   substitution_.setup(*factor_);
+  if (keep_single_) substitution_.setup_single(*factor_);
   factored_ = true;
 }
 
 void CholeskyFactor::solve(const double* b, double* x) {
   if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
   substitution_.solve(*factor_, b, x);
+}
+
+void CholeskyFactor::solve_single(const double* b, double* x) {
+  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  substitution_.solve_single(*factor_, b, x);
 }
 
 void CholeskyFactor::cholmod_reference_solve(const double* b, double* x) {

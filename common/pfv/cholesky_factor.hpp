@@ -50,6 +50,13 @@ public:
   /// x = A^-1 b with the current factor (b and x of size n; they may alias),
   /// by SupernodalSolve: bit-identical on one thread and two.
   void solve(const double* b, double* x);
+  /// Keep a single-precision copy of each new factor for solve_single() (from
+  /// the next factorize(); off by default).
+  void keep_single_precision(bool keep) { keep_single_ = keep; }
+  bool keeps_single_precision() const { return keep_single_; }
+  /// x ~ A^-1 b by the single-precision copy (about 7 significant digits; see
+  /// SupernodalSolve::solve_single), bit-identical on one thread and two.
+  void solve_single(const double* b, double* x);
   /// The same by CHOLMOD's own cholmod_solve2 (BLAS per supernode, one
   /// thread): the reference the substitution is tested against.
   void cholmod_reference_solve(const double* b, double* x);
@@ -73,6 +80,7 @@ private:
   cholmod_dense_struct* e_ = nullptr;
   int n_ = 0;
   bool factored_ = false;
+  bool keep_single_ = false;
   std::vector<int> pattern_start_, pattern_row_; ///< pattern of the analysed matrix
   double metis_flops_per_unknown_ = 0;           ///< of the last METIS analysis
   SupernodalSolve substitution_;                 ///< the solves, on two cores

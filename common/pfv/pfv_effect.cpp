@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -131,9 +132,21 @@ double fluid_bulk_modulus(const FluidParams& p) {
   return 1.0 / (p.saturation / p.bulk_modulus + (1.0 - p.saturation) / p.air_bulk_modulus);
 }
 
+std::string solve_precision_summary(const FluidParams& p, const PfvTimings& t) {
+  if (!p.mixed_precision_solve) return "double precision";
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "mixed precision, %.2f single-precision corrections per solve, %lld double "
+                "fallbacks",
+                t.fluid_steps > 0 ? double(t.single_corrections) / double(t.fluid_steps) : 0.0,
+                static_cast<long long>(t.double_fallbacks));
+  return text;
+}
+
 PfvEffect::PfvEffect(const FluidParams& params, const Scene& scene)
     : params_(params), bulk_modulus_(fluid_bulk_modulus(params)) {
   if (scene.particles.size() < 4) throw UserError("pfv: the scene needs at least 4 particles");
+  solver_.set_precision({params_.mixed_precision_solve, params_.solve_tolerance});
   if (scene.state.count("fluid")) {
     restore(scene);
   } else {
@@ -377,6 +390,8 @@ void PfvEffect::before_forces(Scene& scene) {
   for (std::int64_t c = 0; c < cells; ++c)
     volume_rate_[c] = (volume_now_[c] - last_volume_[c]) / dt;
   solver_.solve(network_, pressure_, volume_rate_, boundary_, pressure_);
+  timings_.single_corrections += solver_.last_corrections();
+  timings_.double_fallbacks += solver_.last_fell_back() ? 1 : 0;
   double sum = 0; // finite unless some pressure is not
 #pragma omp parallel for schedule(static) if (cells >= min_parallel_items()) reduction(+ : sum)
   for (std::int64_t c = 0; c < cells; ++c)

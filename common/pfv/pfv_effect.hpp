@@ -26,6 +26,7 @@
 
 #include <array>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace gouge::pfv {
@@ -46,10 +47,16 @@ struct PfvTimings {
   std::int64_t remesh_retries = 0;       ///< remeshes put off by a step (see PfvEffect::remesh)
   std::int64_t fluid_steps = 0;
   std::int64_t steps = 0;
+  std::int64_t single_corrections = 0; ///< mixed-precision solve: corrections, all fluid steps
+  std::int64_t double_fallbacks = 0;   ///< mixed-precision solve: steps that needed a double solve
   double remesh_total() const {
     return triangulation + geometry + assembly + analysis + factorization;
   }
 };
+
+/// "double precision" or "mixed precision, 1.02 corrections per solve, 0 double
+/// fallbacks": how the fluid steps counted in `t` were solved.
+std::string solve_precision_summary(const FluidParams& p, const PfvTimings& t);
 
 struct PressureStats {
   double mean = 0; ///< Pa, weighted by the cells' fluid volumes

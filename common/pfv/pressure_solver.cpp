@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace gouge::pfv {
 
@@ -76,6 +77,22 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
       diag[j] = floor;
     }
 
+  // The rows of A for residuals (mixed precision).
+  diag_ = diag;
+  neighbour_.assign(n, {-1, -1, -1, -1});
+  coupling_.assign(n, {0, 0, 0, 0});
+  for (int j = 0; j < n; ++j) {
+    const std::size_t c = cell_of[j];
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t e = net.cell_throat[c][f];
+      const auto t = static_cast<std::size_t>(e / 2);
+      const std::size_t other = static_cast<std::size_t>(net.throat_cells[t][1 - (e & 1)]);
+      if (other == c || row_[other] < 0) continue;
+      neighbour_[j][f] = row_[other];
+      coupling_[j][f] = -net.conductance[t];
+    }
+  }
+
   LowerCsc a;
   a.n = n;
   a.column_start.assign(n + 1, 0);
@@ -120,6 +137,7 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
     }
   }
   if (assembly_seconds) *assembly_seconds += seconds_since(t0);
+  factor_.keep_single_precision(precision_.mixed);
   factor_.factorize(a, analysis_seconds, factorization_seconds, given.empty() ? nullptr : &given);
 }
 
@@ -177,11 +195,70 @@ void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_p
     const std::size_t c = cell_of_[j];
     rhs_[j] = storage_[c] * old_pressure[c] - volume_rate[c] + boundary_rhs_[j];
   }
-  factor_.solve(rhs_.data(), rhs_.data());
+  const std::vector<double>* solution = &rhs_;
+  last_corrections_ = 0;
+  last_fell_back_ = false;
+  if (precision_.mixed && factor_.keeps_single_precision()) {
+    x_.resize(cell_of_.size());
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
+    for (std::int64_t j = 0; j < n; ++j)
+      x_[j] = old_pressure[cell_of_[j]];
+    correction_.resize(cell_of_.size());
+    for (;;) {
+      last_backward_error_ = backward_error(x_);
+      if (last_backward_error_ <= precision_.tolerance) break;
+      if (last_corrections_ == precision_.max_corrections) {
+        factor_.solve(rhs_.data(), x_.data());
+        last_fell_back_ = true;
+        break;
+      }
+      factor_.solve_single(residual_.data(), correction_.data());
+      ++last_corrections_;
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
+      for (std::int64_t j = 0; j < n; ++j)
+        x_[j] += correction_[j];
+    }
+    solution = &x_;
+  } else {
+    factor_.solve(rhs_.data(), rhs_.data());
+  }
   const auto nc = static_cast<std::int64_t>(net.cell_count());
+  const std::vector<double>& x = *solution;
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c)
-    pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_pressure_[c];
+    pressure[c] = row_[c] >= 0 ? x[row_[c]] : known_pressure_[c];
+}
+
+void PressureSolver::set_precision(const SolvePrecision& p) {
+  precision_ = p;
+}
+
+double PressureSolver::backward_error(const std::vector<double>& x) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  residual_.resize(x.size());
+  double worst = 0;
+  int not_finite = 0;
+  // Componentwise (Oettli-Prager): per row |b - A x| / (|A| |x| + |b|); a max,
+  // so the reduction gives the same bits in any order (thread count).
+#pragma omp parallel for schedule(static)                                                          \
+    reduction(max                                                                                  \
+              : worst, not_finite) if (n >= min_parallel_items())
+  for (std::int64_t j = 0; j < n; ++j) {
+    double ax = diag_[j] * x[j];
+    double scale = std::abs(ax) + std::abs(rhs_[j]);
+    for (int f = 0; f < 4; ++f)
+      if (neighbour_[j][f] >= 0) {
+        const double term = coupling_[j][f] * x[neighbour_[j][f]];
+        ax += term;
+        scale += std::abs(term);
+      }
+    const double r = rhs_[j] - ax;
+    residual_[j] = r;
+    if (!std::isfinite(r)) not_finite = 1;
+    const double e = r == 0 ? 0.0 : std::abs(r) / scale; // inf where scale is 0
+    worst = std::max(worst, e);
+  }
+  return not_finite ? std::numeric_limits<double>::infinity() : worst;
 }
 
 } // namespace gouge::pfv

@@ -27,8 +27,30 @@ struct PressureBoundary {
 /// Pressure at b's image minus pressure at a, for throat t (the drop from a to b is the negative).
 double throat_pressure_jump(const PoreNetwork& net, std::size_t t, const Vec3& gradient);
 
+/// How PressureSolver::solve() computes the pressures from the factor.
+struct SolvePrecision {
+  /// false: one double-precision substitution (the exact factor's answer).
+  /// true: iterative refinement from the previous pressures, each correction by
+  /// a single-precision copy of the factor (half the memory traffic), until the
+  /// componentwise backward error max_i |b - A x|_i / (|A| |x| + |b|)_i is at
+  /// most `tolerance`; a double substitution if `max_corrections` did not get
+  /// there. A correction divides the backward error by about 1e7 (the single
+  /// unit round-off); the double substitution reaches about 1e-15.
+  bool mixed = false;
+  double tolerance = 1e-8;
+  int max_corrections = 2;
+};
+
 class PressureSolver {
 public:
+  /// Takes effect at the next prepare().
+  void set_precision(const SolvePrecision& p);
+  /// The last solve's single-precision corrections, whether it ended with a
+  /// double substitution, and its backward error (mixed mode only).
+  int last_corrections() const { return last_corrections_; }
+  bool last_fell_back() const { return last_fell_back_; }
+  double last_backward_error() const { return last_backward_error_; }
+
   /// Assembles and factorizes. storage[c] = zeta_c (m^3/Pa per fluid step, may
   /// be 0 for a steady problem); pinned_cell >= 0 also makes that cell known
   /// (P = 0), which removes the constant null space of a closed steady problem.
@@ -66,6 +88,18 @@ private:
   /// jumps), per unknown, and every known cell's pressure: fixed until the
   /// boundary data or the system change.
   void update_boundary_terms(const PoreNetwork& net, const PressureBoundary& bc);
+  /// residual_ = rhs_ - A x; returns the componentwise backward error of x.
+  double backward_error(const std::vector<double>& x);
+
+  SolvePrecision precision_;
+  int last_corrections_ = 0;
+  bool last_fell_back_ = false;
+  double last_backward_error_ = 0;
+  // The unknowns' system row by row, for residuals: A x = diag x + sum coupling x_neighbour.
+  std::vector<double> diag_;
+  std::vector<std::array<std::int32_t, 4>> neighbour_; ///< unknown, -1 for none
+  std::vector<std::array<double, 4>> coupling_;
+  std::vector<double> x_, residual_, correction_;
 
   CholeskyFactor factor_;
   std::vector<std::int32_t> row_; ///< per cell: its unknown's index, -1 when known

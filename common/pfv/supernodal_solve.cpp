@@ -16,6 +16,11 @@ void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n,
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy);
+void strsv_(const char* uplo, const char* trans, const char* diag, const int* n, const float* a,
+            const int* lda, float* x, const int* incx);
+void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
+            const int* lda, const float* x, const int* incx, const float* beta, float* y,
+            const int* incy);
 }
 
 namespace gouge::pfv {
@@ -26,39 +31,65 @@ namespace {
 /// BLAS call costs more than the arithmetic.
 constexpr long kBlasMinValues = 256;
 
+void trsv(const char* trans, const int* n, const double* a, const int* lda, double* x) {
+  const int one = 1;
+  dtrsv_("L", trans, "N", n, a, lda, x, &one);
+}
+void trsv(const char* trans, const int* n, const float* a, const int* lda, float* x) {
+  const int one = 1;
+  strsv_("L", trans, "N", n, a, lda, x, &one);
+}
+/// y = alpha op(A) x + beta y
+void gemv(const char* trans, const int* m, const int* n, double alpha, const double* a,
+          const int* lda, const double* x, double beta, double* y) {
+  const int one = 1;
+  dgemv_(trans, m, n, &alpha, a, lda, x, &one, &beta, y, &one);
+}
+void gemv(const char* trans, const int* m, const int* n, float alpha, const float* a,
+          const int* lda, const float* x, float beta, float* y) {
+  const int one = 1;
+  sgemv_(trans, m, n, &alpha, a, lda, x, &one, &beta, y, &one);
+}
+
+template <typename T>
 struct Supernodes {
   int count;
   const int* super; ///< first column of each supernode, count + 1
   const int* pi;    ///< first row index of each supernode in s, count + 1
   const int* px;    ///< first value of each supernode in x, count + 1
   const int* s;     ///< row indices, the supernode's own columns first
-  const double* x;  ///< values, one dense column-major block per supernode
+  const T* x;       ///< values, one dense column-major block per supernode
 };
 
-Supernodes supernodes_of(const cholmod_factor& f) {
+void check_supernodal(const cholmod_factor& f) {
   if (!f.is_super || f.xtype != CHOLMOD_REAL || f.itype != CHOLMOD_INT)
     throw NumericalError("pfv: the pressure factor is not a real supernodal factor");
+}
+
+template <typename T>
+Supernodes<T> supernodes_of(const cholmod_factor& f, const T* x) {
+  check_supernodal(f);
   return {static_cast<int>(f.nsuper),    static_cast<const int*>(f.super),
           static_cast<const int*>(f.pi), static_cast<const int*>(f.px),
-          static_cast<const int*>(f.s),  static_cast<const double*>(f.x)};
+          static_cast<const int*>(f.s),  x};
 }
 
 /// L y = y restricted to supernode k's columns, its updates of the rows below
 /// summed in `work`; those of top rows go to `top_buffer` when given.
-void forward_supernode(const Supernodes& L, int k, double* y, double* work, double* top_buffer,
+template <typename T>
+void forward_supernode(const Supernodes<T>& L, int k, T* y, T* work, T* top_buffer,
                        const std::uint8_t* top_col) {
   const int k1 = L.super[k], c = L.super[k + 1] - k1;
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
-  const double* block = L.x + L.px[k];
+  const T* block = L.x + L.px[k];
   const int* rows = L.s + L.pi[k];
   const bool blas = static_cast<long>(m) * c >= kBlasMinValues;
   if (blas) {
-    const int one = 1;
-    dtrsv_("L", "N", "N", &c, block, &m, y + k1, &one);
+    trsv("N", &c, block, &m, y + k1);
   } else {
     for (int j = 0; j < c; ++j) {
-      const double* col = block + static_cast<std::ptrdiff_t>(j) * m;
-      const double yj = y[k1 + j] / col[j];
+      const T* col = block + static_cast<std::ptrdiff_t>(j) * m;
+      const T yj = y[k1 + j] / col[j];
       y[k1 + j] = yj;
       for (int i = j + 1; i < c; ++i)
         y[k1 + i] -= col[i] * yj;
@@ -66,15 +97,13 @@ void forward_supernode(const Supernodes& L, int k, double* y, double* work, doub
   }
   if (below == 0) return;
   if (blas) {
-    const int one = 1;
-    const double alpha = 1.0, beta = 0.0;
-    dgemv_("N", &below, &c, &alpha, block + c, &m, y + k1, &one, &beta, work, &one);
+    gemv("N", &below, &c, T(1), block + c, &m, y + k1, T(0), work);
   } else {
-    std::fill(work, work + below, 0.0);
+    std::fill(work, work + below, T(0));
     for (int j = 0; j < c; ++j) {
-      const double* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m + c;
-      double* __restrict t = work;
-      const double yj = y[k1 + j];
+      const T* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m + c;
+      T* __restrict t = work;
+      const T yj = y[k1 + j];
       for (int i = 0; i < below; ++i)
         t[i] += col[i] * yj;
     }
@@ -89,26 +118,25 @@ void forward_supernode(const Supernodes& L, int k, double* y, double* work, doub
 }
 
 /// L' x = y restricted to supernode k's columns, the rows below already final.
-void backward_supernode(const Supernodes& L, int k, double* y, double* work) {
+template <typename T>
+void backward_supernode(const Supernodes<T>& L, int k, T* y, T* work) {
   const int k1 = L.super[k], c = L.super[k + 1] - k1;
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
-  const double* block = L.x + L.px[k];
+  const T* block = L.x + L.px[k];
   const int* rows = L.s + L.pi[k];
   for (int i = 0; i < below; ++i)
     work[i] = y[rows[c + i]];
   if (static_cast<long>(m) * c >= kBlasMinValues) {
-    const int one = 1;
-    const double alpha = -1.0, beta = 1.0;
-    if (below > 0) dgemv_("T", &below, &c, &alpha, block + c, &m, work, &one, &beta, y + k1, &one);
-    dtrsv_("L", "T", "N", &c, block, &m, y + k1, &one);
+    if (below > 0) gemv("T", &below, &c, T(-1), block + c, &m, work, T(1), y + k1);
+    trsv("T", &c, block, &m, y + k1);
     return;
   }
   for (int j = c - 1; j >= 0; --j) {
-    const double* col = block + static_cast<std::ptrdiff_t>(j) * m;
-    const double* below_col = col + c;
+    const T* col = block + static_cast<std::ptrdiff_t>(j) * m;
+    const T* below_col = col + c;
     // Four partial sums in a fixed pattern: the dot product runs at the
     // adder's throughput, not its latency, and sums the same way every time.
-    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    T s0 = 0, s1 = 0, s2 = 0, s3 = 0;
     int i = 0;
     for (; i + 4 <= below; i += 4) {
       s0 += below_col[i] * work[i];
@@ -127,7 +155,7 @@ void backward_supernode(const Supernodes& L, int k, double* y, double* work) {
 } // namespace
 
 void SupernodalSolve::setup(const cholmod_factor& factor) {
-  const Supernodes L = supernodes_of(factor);
+  const auto L = supernodes_of(factor, static_cast<const double*>(factor.x));
   n_ = static_cast<int>(factor.n);
   const int ns = L.count;
   std::vector<std::int32_t> column_owner(n_);
@@ -215,46 +243,91 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
       top_col_[q] = 1;
   }
   top_share_ = total > 0 ? top_values / total : 0.0;
-  y_.assign(n_, 0.0);
+  widest_ = std::max<std::size_t>(widest, 1);
+  double_.resize(n_, widest_);
+  release_single();
+}
+
+void SupernodalSolve::release_single() {
+  std::vector<float>().swap(single_values_);
+  single_ = Workspace<float>();
+}
+
+template <typename T>
+void SupernodalSolve::Workspace<T>::resize(int n, std::size_t widest) {
+  y.assign(n, T(0));
   for (int b = 0; b < 2; ++b) {
-    buffer_[b].assign(n_, 0.0);
-    work_[b].assign(std::max<std::size_t>(widest, 1), 0.0);
+    buffer[b].assign(n, T(0));
+    work[b].assign(widest, T(0));
   }
 }
 
-void SupernodalSolve::solve(const cholmod_factor& factor, const double* b, double* x) {
-  const Supernodes L = supernodes_of(factor);
-  if (static_cast<int>(factor.n) != n_ || static_cast<int>(top_col_.size()) != n_)
-    throw NumericalError("pfv: supernodal solve used before its setup");
-  const int* perm = static_cast<const int*>(factor.Perm);
-  double* y = y_.data();
-  for (int k = 0; k < n_; ++k)
-    y[k] = b[perm ? perm[k] : k];
+void SupernodalSolve::setup_single(const cholmod_factor& factor) {
+  check_supernodal(factor);
+  const auto* x = static_cast<const double*>(factor.x);
+  single_values_.resize(factor.xsize);
+  const auto size = static_cast<std::int64_t>(factor.xsize);
+#pragma omp parallel for schedule(static) if (size >= min_parallel_items())
+  for (std::int64_t q = 0; q < size; ++q)
+    single_values_[q] = static_cast<float>(x[q]);
+  single_.resize(n_, widest_);
+}
+
+template <typename T>
+void SupernodalSolve::sweep(const cholmod_factor& factor, const T* values, Workspace<T>& w) const {
+  const auto L = supernodes_of(factor, values);
+  T* y = w.y.data();
   for (std::int32_t k : set_[2])
     for (int q = L.super[k]; q < L.super[k + 1]; ++q)
-      buffer_[0][q] = buffer_[1][q] = 0.0;
+      w.buffer[0][q] = w.buffer[1][q] = T(0);
 
   const int team = n_ >= min_parallel_items() && omp_get_max_threads() >= 2 ? 2 : 1;
   // Forward: the two sets (side by side), then the top with their buffered updates.
 #pragma omp parallel for schedule(static, 1) num_threads(team)
   for (int s = 0; s < 2; ++s)
     for (std::int32_t k : set_[s])
-      forward_supernode(L, k, y, work_[s].data(), buffer_[s].data(), top_col_.data());
+      forward_supernode(L, k, y, w.work[s].data(), w.buffer[s].data(), top_col_.data());
   for (std::int32_t k : set_[2])
     for (int q = L.super[k]; q < L.super[k + 1]; ++q)
-      y[q] = (y[q] - buffer_[0][q]) - buffer_[1][q];
+      y[q] = (y[q] - w.buffer[0][q]) - w.buffer[1][q];
   for (std::int32_t k : set_[2])
-    forward_supernode(L, k, y, work_[0].data(), nullptr, nullptr);
+    forward_supernode(L, k, y, w.work[0].data(), static_cast<T*>(nullptr), nullptr);
   // Backward: the top, then the two sets (side by side), each from its roots down.
   for (auto it = set_[2].rbegin(); it != set_[2].rend(); ++it)
-    backward_supernode(L, *it, y, work_[0].data());
+    backward_supernode(L, *it, y, w.work[0].data());
 #pragma omp parallel for schedule(static, 1) num_threads(team)
   for (int s = 0; s < 2; ++s)
     for (auto it = set_[s].rbegin(); it != set_[s].rend(); ++it)
-      backward_supernode(L, *it, y, work_[s].data());
+      backward_supernode(L, *it, y, w.work[s].data());
+}
 
+void SupernodalSolve::check_setup(const cholmod_factor& factor) const {
+  if (static_cast<int>(factor.n) != n_ || static_cast<int>(top_col_.size()) != n_)
+    throw NumericalError("pfv: supernodal solve used before its setup");
+}
+
+void SupernodalSolve::solve(const cholmod_factor& factor, const double* b, double* x) {
+  check_setup(factor);
+  const int* perm = static_cast<const int*>(factor.Perm);
+  double* y = double_.y.data();
+  for (int k = 0; k < n_; ++k)
+    y[k] = b[perm ? perm[k] : k];
+  sweep(factor, static_cast<const double*>(factor.x), double_);
   for (int k = 0; k < n_; ++k)
     x[perm ? perm[k] : k] = y[k];
+}
+
+void SupernodalSolve::solve_single(const cholmod_factor& factor, const double* b, double* x) {
+  check_setup(factor);
+  if (single_values_.size() != factor.xsize)
+    throw NumericalError("pfv: single-precision solve used before its setup");
+  const int* perm = static_cast<const int*>(factor.Perm);
+  float* y = single_.y.data();
+  for (int k = 0; k < n_; ++k)
+    y[k] = static_cast<float>(b[perm ? perm[k] : k]);
+  sweep(factor, single_values_.data(), single_);
+  for (int k = 0; k < n_; ++k)
+    x[perm ? perm[k] : k] = static_cast<double>(y[k]);
 }
 
 } // namespace gouge::pfv

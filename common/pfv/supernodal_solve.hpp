@@ -27,16 +27,38 @@ public:
   void setup(const cholmod_factor_struct& factor);
   /// x = A^-1 b for the factor given to setup() (b and x of size n; may alias).
   void solve(const cholmod_factor_struct& factor, const double* b, double* x);
+  /// Keeps a single-precision copy of the factor's values (after setup()).
+  void setup_single(const cholmod_factor_struct& factor);
+  /// Frees the single-precision copy (before a new factorization: it would be
+  /// stale, and the factorization's peak memory need not hold it too).
+  void release_single();
+  /// x ~ A^-1 b by the single-precision copy, with single-precision sums: half
+  /// the memory traffic of solve() for about 7 significant digits (a
+  /// correction in iterative refinement, not a solution by itself).
+  void solve_single(const cholmod_factor_struct& factor, const double* b, double* x);
   /// Share of the factor's values in the serial top part (diagnostic).
   double top_share() const { return top_share_; }
 
 private:
+  template <typename T>
+  struct Workspace {
+    std::vector<T> y;         ///< permuted right-hand side and solution
+    std::vector<T> buffer[2]; ///< per set: its updates of top rows
+    std::vector<T> work[2];   ///< per set: one supernode's off-diagonal rows
+    void resize(int n, std::size_t widest);
+  };
+  /// Forward and backward sweeps on w.y with the factor's structure and `values`.
+  template <typename T>
+  void sweep(const cholmod_factor_struct& factor, const T* values, Workspace<T>& w) const;
+  void check_setup(const cholmod_factor_struct& factor) const;
+
   int n_ = 0;
+  std::size_t widest_ = 1;
   std::vector<std::int32_t> set_[3];  ///< supernodes of subtree set 0, set 1 and the top, ascending
   std::vector<std::uint8_t> top_col_; ///< per column: 1 if its supernode is in the top
-  std::vector<double> y_;             ///< permuted right-hand side and solution
-  std::vector<double> buffer_[2];     ///< per set: its updates of top rows
-  std::vector<double> work_[2];       ///< per set: one supernode's off-diagonal rows
+  Workspace<double> double_;
+  Workspace<float> single_;
+  std::vector<float> single_values_; ///< the factor's values in single precision
   double top_share_ = 0;
 };
 

@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
                    "[inject] %s after %lld steps: critical pressure %.4g Pa, slip %.3g m; %.1f "
                    "us/step; fluid: %lld remeshes (%lld by deformation, %lld put off a step; last "
                    "%.3f s), %lld solves "
-                   "(%.3f s), forces "
+                   "(%.3f s; %s), forces "
                    "%.3f s -> %s\n",
                    st.fired() != 0 ? "rupture" : "stopped", static_cast<long long>(steps),
                    st.fired() != 0 ? st.critical_pressure() : NAN,
@@ -270,6 +270,7 @@ int main(int argc, char** argv) {
                    steps ? 1e6 * wall / steps : 0.0, static_cast<long long>(ft.remeshes),
                    static_cast<long long>(ft.deformation_remeshes),
                    static_cast<long long>(ft.remesh_retries), ft.remesh_total(),
-                   static_cast<long long>(ft.fluid_steps), ft.solve, ft.forces, o.out.c_str());
+                   static_cast<long long>(ft.fluid_steps), ft.solve,
+                   pfv::solve_precision_summary(cfg.fluid, ft).c_str(), ft.forces, o.out.c_str());
   });
 }

@@ -83,14 +83,15 @@ std::string summary(const KnobReport& k, const std::string& default_value,
 
 int main(int argc, char** argv) {
   std::string compact, shear, work = "runs/study";
-  std::vector<std::string> knobs = {"step_factor", "remesh_interval", "remesh_strain_tolerance",
-                                    "solve_interval", "sample_size"};
+  std::vector<std::string> knobs = {"step_factor",    "remesh_interval", "remesh_strain_tolerance",
+                                    "solve_interval", "solve_precision", "sample_size"};
   std::vector<std::int64_t> sizes;
   double strain = 0.3;
   std::int64_t steps_per_level = 1000;
   StageSpec spec{"gouge-study",
                  "Accuracy against cost: sweeps of the time step, remesh policy, fluid "
-                 "sub-cycling and sample size, errors against a fine reference run",
+                 "sub-cycling, pressure-solve precision and sample size, errors against a "
+                 "fine reference run",
                  true,
                  false,
                  true,
@@ -98,8 +99,9 @@ int main(int argc, char** argv) {
                  [&](CLI::App& app) {
                    app.add_option("--compact", compact,
                                   "compacted checkpoint of the study scene (time-step sweep)");
-                   app.add_option("--shear", shear,
-                                  "steady-state shear checkpoint (remesh and sub-cycling sweeps)");
+                   app.add_option(
+                       "--shear", shear,
+                       "steady-state shear checkpoint (remesh, sub-cycling and precision sweeps)");
                    app.add_option("--work", work, "folder for the runs (default runs/study)");
                    app.add_option("--knobs", knobs,
                                   "knobs to sweep (default all: step_factor remesh_interval "
@@ -118,17 +120,17 @@ int main(int argc, char** argv) {
                  }};
   return run_stage(argc, argv, spec, [&](const StageOptions& o) {
     const SceneConfig cfg = load_scene_config(o.config, o.set);
-    const std::set<std::string> known = {"step_factor", "remesh_interval",
-                                         "remesh_strain_tolerance", "solve_interval",
-                                         "sample_size"};
+    const std::set<std::string> known = {
+        "step_factor",    "remesh_interval", "remesh_strain_tolerance",
+        "solve_interval", "solve_precision", "sample_size"};
     for (const auto& k : knobs)
       if (!known.contains(k)) throw UserError("--knobs: unknown knob '" + k + "'");
     auto wants = [&](const char* k) {
       return std::find(knobs.begin(), knobs.end(), k) != knobs.end();
     };
     const bool needs_compact = wants("step_factor");
-    const bool needs_shear =
-        wants("remesh_interval") || wants("remesh_strain_tolerance") || wants("solve_interval");
+    const bool needs_shear = wants("remesh_interval") || wants("remesh_strain_tolerance") ||
+                             wants("solve_interval") || wants("solve_precision");
     if (needs_compact) require_input_file("--compact", compact);
     if (needs_shear) require_input_file("--shear", shear);
     std::filesystem::create_directories(o.out);
@@ -209,6 +211,12 @@ int main(int argc, char** argv) {
                    "DEM steps per fluid step (sub-cycling: the pressure is solved every N steps "
                    "with the mean volume rate, and the fluid forces held in between).",
                    std::to_string(cfg.fluid.solve_interval));
+    if (wants("solve_precision"))
+      inject_sweep("solve_precision", "fluid.solve_precision", {"double", "mixed"}, "double", {},
+                   "The pressure solve: one double-precision substitution per fluid step, or "
+                   "refinement of the previous pressures by a single-precision copy of the "
+                   "factor to a componentwise backward error of [fluid] solve_tolerance.",
+                   cfg.fluid.mixed_precision_solve ? "mixed" : "double");
 
     if (wants("sample_size")) {
       KnobReport k{"sample_size", "", {}, {}, {}};

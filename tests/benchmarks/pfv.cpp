@@ -2,8 +2,9 @@
 // checkpoint's, or a generated dense packing of 12,000 spheres), with 1 and 2
 // threads: the remesh broken into triangulation, geometry, assembly,
 // analysis and factorization, and the fluid step into volume update, solve and
-// forces. The particles move by small random velocities (no DEM) so that every
-// fluid step solves a real right-hand side.
+// forces, by the double-precision and the mixed-precision solve (with the
+// difference of their last pressures). The particles move by small random velocities (no DEM) so
+// that every fluid step solves a real right-hand side.
 #include "core/random.hpp"
 #include "io/checkpoint.hpp"
 #include "pfv/pfv_effect.hpp"
@@ -21,7 +22,9 @@ using namespace gouge;
 
 namespace {
 
-void run(const Scene& start, int threads, int steps) {
+/// One benchmark run; returns the last step's pore pressures.
+std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
+                        const std::vector<double>* reference) {
   omp_set_num_threads(threads);
   Scene s = start;
   double rmin = 1;
@@ -36,6 +39,7 @@ void run(const Scene& start, int threads, int steps) {
   fp.solve_interval = 1;
   fp.remesh_interval = steps; // one in-loop remesh at the end
   fp.remesh_strain_tolerance = 1e9;
+  fp.mixed_precision_solve = mixed;
   const auto t0 = std::chrono::steady_clock::now();
   pfv::PfvEffect fluid(fp, s);
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -59,6 +63,9 @@ void run(const Scene& start, int threads, int steps) {
     advance();
   const double loop = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   const pfv::PfvTimings& t = fluid.timings();
+  const std::vector<double> last(fluid.pressure().begin(), fluid.pressure().end());
+  const double corrections = static_cast<double>(t.single_corrections - factor.single_corrections);
+  const std::int64_t fallbacks = t.double_fallbacks - factor.double_fallbacks;
   const double n_fluid = static_cast<double>(t.fluid_steps - 1);
   const double vol = (t.volume_update - factor.volume_update) / n_fluid;
   const double solve = (t.solve - factor.solve) / n_fluid;
@@ -66,8 +73,9 @@ void run(const Scene& start, int threads, int steps) {
   advance(); // the remesh at remesh_interval
   const pfv::PfvTimings& r = fluid.timings();
 
-  std::printf("threads %d: %zu particles, %zu cells, %zu unknowns, factor nnz %.3g\n", threads,
-              s.particles.size(), fluid.cell_count(), fluid.unknowns(), fluid.factor_nonzeros());
+  std::printf("threads %d, %s solve: %zu particles, %zu cells, %zu unknowns, factor nnz %.3g\n",
+              threads, mixed ? "mixed-precision" : "double-precision", s.particles.size(),
+              fluid.cell_count(), fluid.unknowns(), fluid.factor_nonzeros());
   std::printf("  first build (constructor) %.3f s: triangulation %.3f s, geometry %.3f s\n", build,
               first.triangulation, first.geometry);
   std::printf("  first factorization: assembly %.3f s, analysis %.3f s, factorization %.3f s\n",
@@ -85,6 +93,24 @@ void run(const Scene& start, int threads, int steps) {
         "  per DEM step with solve_interval %2d: %.3f ms (+ remesh every 1000 steps: %.3f ms)\n",
         si, 1e3 * (vol + solve + forces) / si,
         1e3 * ((vol + solve + forces) / si + r.remesh_total() / 1000));
+  if (mixed) {
+    std::printf("  mixed solve: %.2f single-precision corrections per fluid step, %lld double "
+                "fallbacks in %.0f steps\n",
+                corrections / n_fluid, static_cast<long long>(fallbacks), n_fluid);
+    if (reference && reference->size() == last.size()) {
+      // The same trajectory (prescribed velocities), so the double run's last
+      // pressures are the reference of the mixed run's.
+      double diff = 0, scale = 0;
+      for (std::size_t c = 0; c < last.size(); ++c) {
+        diff = std::max(diff, std::abs(last[c] - (*reference)[c]));
+        scale = std::max(scale, std::abs((*reference)[c]));
+      }
+      std::printf(
+          "  mixed vs double, last step: max |dP| %.3g Pa, max |P| %.3g Pa (%.2g relative)\n", diff,
+          scale, scale > 0 ? diff / scale : 0.0);
+    }
+  }
+  return last;
 }
 
 } // namespace
@@ -105,7 +131,9 @@ int main(int argc, char** argv) {
   }
   const int steps = argc > 2 ? std::stoi(argv[2]) : 50;
   std::printf("porosity %.4f, gap %.4g m\n", pfv::testing::porosity(scene), scene.gap());
-  for (int threads : {1, 2})
-    run(scene, threads, steps);
+  for (int threads : {1, 2}) {
+    const std::vector<double> reference = run(scene, threads, steps, false, nullptr);
+    run(scene, threads, steps, true, &reference);
+  }
   return 0;
 }

@@ -106,6 +106,11 @@ int main(int argc, char** argv) {
           1e3 * (after.solve - before.solve) / steps, 1e3 * (after.forces - before.forces) / steps,
           fluid_steps, static_cast<long long>(after.remeshes - before.remeshes),
           static_cast<long long>(after.deformation_remeshes - before.deformation_remeshes), steps);
+      pfv::PfvTimings timed = after;
+      timed.single_corrections -= before.single_corrections;
+      timed.double_fallbacks -= before.double_fallbacks;
+      timed.fluid_steps -= before.fluid_steps;
+      std::printf("  solve: %s\n", pfv::solve_precision_summary(cfg.fluid, timed).c_str());
       std::printf("  factor: %.3g non-zeros, %.0f%% of them in the separators the solve runs on "
                   "one thread\n",
                   fluid->factor_nonzeros(), 100 * fluid->serial_factor_share());

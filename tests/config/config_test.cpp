@@ -81,3 +81,16 @@ TEST(Config, SetOverridesAndChecksItsForm) {
   EXPECT_EQ(error_of(kGood, {"material.contact_modulus=abc"}),
             "scene.toml: [material] contact_modulus: must be a number");
 }
+
+// The pressure solve's precision is one of two names; anything else is refused
+// with the file, section and key, and the default is the mixed solve.
+TEST(Config, SolvePrecisionIsDoubleOrMixed) {
+  EXPECT_TRUE(parse_scene_config(kGood, "scene.toml", {}).fluid.mixed_precision_solve);
+  const SceneConfig d =
+      parse_scene_config(kGood, "scene.toml", {"fluid.solve_precision=\"double\""});
+  EXPECT_FALSE(d.fluid.mixed_precision_solve);
+  EXPECT_EQ(error_of(kGood, {"fluid.solve_precision=\"float\""}),
+            "scene.toml: [fluid] solve_precision: must be \"double\" or \"mixed\", not \"float\"");
+  EXPECT_NE(error_of(kGood, {"fluid.solve_tolerance=1e-3"}).find("[fluid] solve_tolerance"),
+            std::string::npos);
+}

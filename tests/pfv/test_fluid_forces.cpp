@@ -24,6 +24,10 @@ TEST(FluidForces, UniformPressureGivesNoNetForce) {
   Scene s = testing::random_packing({});
   s.clock.dt = 1.0;
   FluidParams fp;
+  // The double substitution: this checks the force integration to round-off,
+  // so the pressure must be uniform to round-off too (the mixed solve's 1e-8
+  // backward error would leave a 1e-10 relative ripple).
+  fp.mixed_precision_solve = false;
   PfvEffect fluid(fp, s);
   const double p = 1e6;
   fluid.set_plate_pressure(kBottom, p);

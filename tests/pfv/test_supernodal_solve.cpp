@@ -1,6 +1,7 @@
 // The pressure solve's own forward and backward substitution (two subtrees of
 // the elimination tree side by side) against CHOLMOD's cholmod_solve2 on the
 // same factor, and its independence of the thread count.
+#include "core/errors.hpp"
 #include "pfv/cholesky_factor.hpp"
 
 #include <gtest/gtest.h>
@@ -112,6 +113,45 @@ TEST(SupernodalSolve, AgreesWithCholmodAndThreadCountChangesNoBit) {
   std::vector<double> in_place = b;
   f.solve(in_place.data(), in_place.data());
   EXPECT_EQ(in_place, one);
+}
+
+// The single-precision copy of the factor solves the same system to about
+// cond * 6e-8 (its values' round-off): below 1e-3 of the scale on this grid
+// (cond ~ 5e3), and not to double precision (above 1e-12, or it would not be
+// the single copy). One thread and two give the same bits.
+TEST(SupernodalSolve, SingleCopySolvesToSinglePrecision) {
+  const LowerCsc a = grid_matrix(22, 7);
+  CholeskyFactor f;
+  f.keep_single_precision(true);
+  f.factorize(a);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> b(a.n);
+  for (double& v : b)
+    v = u(rng);
+  std::vector<double> exact(a.n), one(a.n), two(a.n);
+  f.solve(b.data(), exact.data());
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  f.solve_single(b.data(), one.data());
+  omp_set_num_threads(2);
+  f.solve_single(b.data(), two.data());
+  omp_set_num_threads(threads);
+  double worst = 0;
+  for (int k = 0; k < a.n; ++k)
+    worst = std::max(worst, std::abs(one[k] - exact[k]));
+  const double scale = max_abs(exact);
+  EXPECT_LT(worst, 1e-3 * scale);
+  EXPECT_GT(worst, 1e-12 * scale);
+  EXPECT_EQ(one, two) << "the thread count changed the single-precision solve";
+}
+
+TEST(SupernodalSolve, SingleCopyOnlyWhenAsked) {
+  const LowerCsc a = grid_matrix(6, 1);
+  CholeskyFactor f;
+  f.factorize(a);
+  std::vector<double> b(a.n, 1.0), x(a.n);
+  EXPECT_THROW(f.solve_single(b.data(), x.data()), NumericalError);
 }
 
 } // namespace
