@@ -66,11 +66,13 @@ def fields(line_tag, text):
     return {k: float(v) for k, v in re.findall(r"(\w+)=([-+.\deE]+)", m.group(1))}
 
 
-def threads_block(text, threads):
-    """The lines of bench-pfv / bench-dem_shear that belong to `threads N:`."""
-    m = re.search(r"^threads %d:.*?(?=^threads \d+:|\Z)" % threads, text, re.M | re.S)
+def threads_block(text, threads, label=None):
+    """The lines of bench-pfv / bench-dem_shear that belong to `threads N:` (or to
+    `threads N, LABEL:`, bench-pfv's blocks per solve precision)."""
+    head = "threads %d:" % threads if label is None else "threads %d, %s:" % (threads, label)
+    m = re.search(r"^%s.*?(?=^threads \d+|\Z)" % re.escape(head), text, re.M | re.S)
     if not m:
-        sys.exit("compare: no 'threads %d:' block in the output" % threads)
+        sys.exit("compare: no '%s' block in the output" % head)
     return m.group(0)
 
 
@@ -139,7 +141,8 @@ def main():
         out = run([os.path.join(a.bin, "bench-pfv"), ckpt, str(max(a.fluid_steps, 5))], env,
                   "gouge-pfv")
         for t in counts:
-            b = threads_block(out, t)
+            # The default pressure solve (the coupled runs below use it too).
+            b = threads_block(out, t, "mixed-precision solve")
             res[t]["g_remesh"] = grab(r"in-loop remesh ([\d.]+) s", b, "gouge remesh")
             res[t]["g_fluid"] = grab(r"fluid step ([\d.]+) ms", b, "gouge fluid step")
 
