@@ -96,7 +96,14 @@ int main(int argc, char** argv) {
     auto level_pressure = [&](std::int64_t k) {
       return double(k / ip.steps_per_pressure_step) * ip.pressure_step;
     };
+    // The pressure the next step will impose (set after each step for the next one) ...
     auto imposed = [&](const Scene& s) { return level_pressure(s.clock.step - start); };
+    // ... and the one the last step imposed: the state at step k (its row, its slip
+    // velocity, a trigger that fires on it) was computed under this one. They differ on
+    // the first step of a new level, where the state has not yet felt the new pressure.
+    auto applied = [&](const Scene& s) {
+      return level_pressure(std::max<std::int64_t>(s.clock.step - start - 1, 0));
+    };
     fluid->set_plate_pressure(kBottom, imposed(scene));
     fluid->set_no_flux(kTop);
 
@@ -108,7 +115,7 @@ int main(int argc, char** argv) {
       const std::string path = sibling_path(o.out, "-" + tag, ".h5");
       CheckpointInfo i = info;
       i.labels["snapshot"] = tag;
-      i.results["imposed_pressure"] = imposed(scene);
+      i.results["imposed_pressure"] = applied(scene);
       sim.save_state();
       write_checkpoint(path, scene, i);
       snapshot_files.push_back(std::filesystem::path(path).filename().string());
@@ -163,7 +170,7 @@ int main(int argc, char** argv) {
       const auto ps = fluid->pressure_stats();
       return std::vector<double>{double(s.clock.step),
                                  s.clock.time,
-                                 imposed(s),
+                                 applied(s),
                                  ps.mean,
                                  ps.max,
                                  ps.min,
@@ -201,7 +208,7 @@ int main(int argc, char** argv) {
       fluid->set_plate_pressure(kBottom, imposed(s));
     };
     auto done = [&](const Scene& s) {
-      const double p = imposed(s);
+      const double p = applied(s);
       // Armed once the first pressure level is over (the start of the test, where the plate
       // leaves its shear velocity for the servo's, is not a rupture).
       const bool armed = s.clock.step - start >= ip.steps_per_pressure_step;
@@ -218,12 +225,12 @@ int main(int argc, char** argv) {
       }
       if (st.fired() != 0)
         return s.plates[kTop].position.x() - st.trigger_slip() >= ip.slip_after_rupture;
-      return p > ip.max_pressure;
+      return imposed(s) > ip.max_pressure; // the next level would pass it
     };
     auto status = [&](const Scene& s) {
       const auto ps = fluid->pressure_stats();
       char b[200];
-      std::snprintf(b, sizeof b, "P=%.4g Pa  mean p=%.4g Pa  slip=%.3g m  v=%.3g m/s", imposed(s),
+      std::snprintf(b, sizeof b, "P=%.4g Pa  mean p=%.4g Pa  slip=%.3g m  v=%.3g m/s", applied(s),
                     ps.mean, s.plates[kTop].position.x() - st.start_slip(),
                     s.plates[kTop].velocity.x());
       return std::string(b);
@@ -240,7 +247,7 @@ int main(int argc, char** argv) {
     const std::int64_t steps = scene.clock.step - step0;
 
     if (st.fired() != 0) info.results["critical_pressure"] = st.critical_pressure();
-    info.results["final_imposed_pressure"] = imposed(scene);
+    info.results["final_imposed_pressure"] = applied(scene);
     info.results["slip"] = scene.plates[kTop].position.x() - st.start_slip();
     info.results["dt"] = scene.clock.dt;
     std::string files;
@@ -255,7 +262,7 @@ int main(int argc, char** argv) {
     if (st.fired() == 0)
       std::fprintf(stderr, "gouge-inject: warning: no rupture before %s (imposed P = %.4g Pa)\n",
                    outcome == StageOutcome::MaxSteps ? "max_steps" : "max_pressure",
-                   imposed(scene));
+                   applied(scene));
     const auto& ft = fluid->timings();
     if (!o.quiet)
       std::fprintf(stderr,

@@ -2,6 +2,7 @@
 // DEM-PFV run (DESIGN.md §3: every parallel loop writes per item and gathers in a
 // fixed order, and the pressure solve does not depend on the thread count).
 #include "io/checkpoint.hpp"
+#include "io/series_csv.hpp"
 #include "scene_compare.hpp"
 #include "stage_chain.hpp"
 #include "thread_runs.hpp"
@@ -33,4 +34,40 @@ TEST(Inject, DeterministicAcrossThreads) {
   EXPECT_EQ(p1, r.two.state.at("fluid").at("pressure").real) << "pore pressures differ";
   for (const auto& [key, value] : r.one_info.results)
     EXPECT_EQ(r.two_info.results.at(key), value) << key;
+}
+
+// A row's imposed_pressure is the pressure the steps before it imposed, not the
+// next level's: with a level every 100 steps and a row every 100 steps, every
+// row is on a level boundary, where the two differ by a whole pressure step.
+// Water drains this thin layer within a few steps (L^2 mu n / (k K_f) ~ 1e-8 s,
+// about one time step), so the mean pore pressure of each row sits on the
+// pressure it reports, within the few kPa the skeleton's compaction adds; the
+// next level would be 100 kPa off. The stored critical pressure (if the layer
+// slips) and the snapshots use the same convention.
+TEST(Inject, RowsReportThePressureTheStateWasComputedUnder) {
+  const StageChain c = stage_chain("shear", "inject-applied-pressure");
+  const std::string out = (c.dir / "inject.h5").string();
+  const RunResult r =
+      run_program("inject",
+                  "--config " + kConfig + " --quiet --in " + c.shear + " --out " + out +
+                      " --set inject.max_steps=600 --set output.csv_interval=100"
+                      " --set inject.steps_per_pressure_step=100"
+                      " --set inject.pressure_step=1e5",
+                  c.dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto t = read_series_csv((c.dir / "inject.csv").string());
+  ASSERT_TRUE(t.has_value());
+  const int step = t->find("step"), imposed = t->find("imposed_pressure"),
+            mean = t->find("mean_pore_pressure");
+  ASSERT_GE(step, 0);
+  ASSERT_GE(imposed, 0);
+  ASSERT_GE(mean, 0);
+  ASSERT_GE(t->rows(), 6u);
+  const double start = t->columns[step][0];
+  for (std::size_t k = 1; k < t->rows(); ++k) {
+    const auto n = static_cast<std::int64_t>(t->columns[step][k] - start);
+    ASSERT_EQ(n % 100, 0) << "row " << k;
+    EXPECT_DOUBLE_EQ(t->columns[imposed][k], double((n - 1) / 100) * 1e5) << "row " << k;
+    EXPECT_NEAR(t->columns[mean][k], t->columns[imposed][k], 2e4) << "row " << k;
+  }
 }
