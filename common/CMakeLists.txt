@@ -18,3 +18,8 @@ target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+# The pressure solve's own dense loops (small supernodes) need the vectorizer, which
+# -O2 runs only on loops without a remainder; no -ffast-math, so the vector code
+# performs each element's operations in the scalar order and gives the same bits.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pfv/supernodal_solve.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O3")

@@ -72,6 +72,8 @@ public:
              std::span<double> pressure);
 
   bool prepared() const { return factor_.ready(); }
+  /// The prepared system's factor (benchmarks time its substitutions directly).
+  CholeskyFactor& factor() { return factor_; }
   /// True for the cells whose pressure is imposed in the prepared system.
   bool is_known(std::size_t cell) const { return row_[cell] < 0; }
   std::size_t unknowns() const { return static_cast<std::size_t>(factor_.size()); }

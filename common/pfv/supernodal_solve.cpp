@@ -9,15 +9,14 @@
 #include <omp.h>
 
 // The reference BLAS interface (Debian's libblas3 or OpenBLAS behind it): the
-// dense kernels of the larger supernodes, as CHOLMOD's own solve uses them.
+// products with the larger supernodes' off-diagonal blocks. The triangular
+// diagonal blocks are solved by the loops here: OpenBLAS's trsv takes a lock
+// on its buffer pool at every call, and with two threads calling it side by
+// side the waits made the 2-thread substitution a third slower.
 extern "C" {
-void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
-            const int* lda, double* x, const int* incx);
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy);
-void strsv_(const char* uplo, const char* trans, const char* diag, const int* n, const float* a,
-            const int* lda, float* x, const int* incx);
 void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
             const int* lda, const float* x, const int* incx, const float* beta, float* y,
             const int* incy);
@@ -27,18 +26,10 @@ namespace gouge::pfv {
 
 namespace {
 
-/// Below this many values a supernode's block is done by the loops here: a
-/// BLAS call costs more than the arithmetic.
+/// Below this many values a supernode's off-diagonal block is done by the
+/// loops here: a BLAS call costs more than the arithmetic.
 constexpr long kBlasMinValues = 256;
 
-void trsv(const char* trans, const int* n, const double* a, const int* lda, double* x) {
-  const int one = 1;
-  dtrsv_("L", trans, "N", n, a, lda, x, &one);
-}
-void trsv(const char* trans, const int* n, const float* a, const int* lda, float* x) {
-  const int one = 1;
-  strsv_("L", trans, "N", n, a, lda, x, &one);
-}
 /// y = alpha op(A) x + beta y
 void gemv(const char* trans, const int* m, const int* n, double alpha, const double* a,
           const int* lda, const double* x, double beta, double* y) {
@@ -76,6 +67,51 @@ Supernodes<T> supernodes_of(const cholmod_factor& f, const T* x) {
 
 /// L y = y restricted to supernode k's columns, its updates of the rows below
 /// summed in `work`; those of top rows go to `top_buffer` when given.
+/// y = L^-1 y for a supernode's dense lower-triangular diagonal block (column
+/// major, leading dimension m): column by column, each an axpy the compiler
+/// vectorizes element by element (the scalar order of every element's updates).
+template <typename T>
+void diagonal_forward(const T* block, int m, int c, T* y) {
+  for (int j = 0; j < c; ++j) {
+    const T* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m;
+    const T yj = y[j] / col[j];
+    y[j] = yj;
+    T* __restrict rest = y + j + 1;
+    const T* __restrict below = col + j + 1;
+    for (int i = 0; i < c - j - 1; ++i)
+      rest[i] -= below[i] * yj;
+  }
+}
+
+/// Four partial sums in a fixed pattern: the dot product runs at the adder's
+/// throughput, not its latency, and sums the same way every time.
+template <typename T>
+T dot(const T* __restrict a, const T* __restrict b, int n) {
+  T s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    s0 += a[i] * b[i];
+    s1 += a[i + 1] * b[i + 1];
+    s2 += a[i + 2] * b[i + 2];
+    s3 += a[i + 3] * b[i + 3];
+  }
+  for (; i < n; ++i)
+    s0 += a[i] * b[i];
+  return (s0 + s1) + (s2 + s3);
+}
+
+/// y = L^-T y for the diagonal block: column by column from the last, each a
+/// dot product with the entries already solved.
+template <typename T>
+void diagonal_backward(const T* block, int m, int c, T* y) {
+  for (int j = c - 1; j >= 0; --j) {
+    const T* col = block + static_cast<std::ptrdiff_t>(j) * m;
+    y[j] = (y[j] - dot(col + j + 1, y + j + 1, c - j - 1)) / col[j];
+  }
+}
+
+/// L y = y restricted to supernode k's columns, its updates of the rows below
+/// summed in `work`; those of top rows go to `top_buffer` when given.
 template <typename T>
 void forward_supernode(const Supernodes<T>& L, int k, T* y, T* work, T* top_buffer,
                        const std::uint8_t* top_col) {
@@ -83,20 +119,9 @@ void forward_supernode(const Supernodes<T>& L, int k, T* y, T* work, T* top_buff
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
   const T* block = L.x + L.px[k];
   const int* rows = L.s + L.pi[k];
-  const bool blas = static_cast<long>(m) * c >= kBlasMinValues;
-  if (blas) {
-    trsv("N", &c, block, &m, y + k1);
-  } else {
-    for (int j = 0; j < c; ++j) {
-      const T* col = block + static_cast<std::ptrdiff_t>(j) * m;
-      const T yj = y[k1 + j] / col[j];
-      y[k1 + j] = yj;
-      for (int i = j + 1; i < c; ++i)
-        y[k1 + i] -= col[i] * yj;
-    }
-  }
+  diagonal_forward(block, m, c, y + k1);
   if (below == 0) return;
-  if (blas) {
+  if (static_cast<long>(below) * c >= kBlasMinValues) {
     gemv("N", &below, &c, T(1), block + c, &m, y + k1, T(0), work);
   } else {
     std::fill(work, work + below, T(0));
@@ -124,32 +149,17 @@ void backward_supernode(const Supernodes<T>& L, int k, T* y, T* work) {
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
   const T* block = L.x + L.px[k];
   const int* rows = L.s + L.pi[k];
-  for (int i = 0; i < below; ++i)
-    work[i] = y[rows[c + i]];
-  if (static_cast<long>(m) * c >= kBlasMinValues) {
-    if (below > 0) gemv("T", &below, &c, T(-1), block + c, &m, work, T(1), y + k1);
-    trsv("T", &c, block, &m, y + k1);
-    return;
-  }
-  for (int j = c - 1; j >= 0; --j) {
-    const T* col = block + static_cast<std::ptrdiff_t>(j) * m;
-    const T* below_col = col + c;
-    // Four partial sums in a fixed pattern: the dot product runs at the
-    // adder's throughput, not its latency, and sums the same way every time.
-    T s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-    int i = 0;
-    for (; i + 4 <= below; i += 4) {
-      s0 += below_col[i] * work[i];
-      s1 += below_col[i + 1] * work[i + 1];
-      s2 += below_col[i + 2] * work[i + 2];
-      s3 += below_col[i + 3] * work[i + 3];
+  if (below > 0) {
+    for (int i = 0; i < below; ++i)
+      work[i] = y[rows[c + i]];
+    if (static_cast<long>(below) * c >= kBlasMinValues) {
+      gemv("T", &below, &c, T(-1), block + c, &m, work, T(1), y + k1);
+    } else {
+      for (int j = 0; j < c; ++j)
+        y[k1 + j] -= dot(block + static_cast<std::ptrdiff_t>(j) * m + c, work, below);
     }
-    for (; i < below; ++i)
-      s0 += below_col[i] * work[i];
-    for (int q = j + 1; q < c; ++q)
-      s1 += col[q] * y[k1 + q];
-    y[k1 + j] = (y[k1 + j] - ((s0 + s1) + (s2 + s3))) / col[j];
   }
+  diagonal_backward(block, m, c, y + k1);
 }
 
 } // namespace

@@ -1,0 +1,84 @@
+// bench-pressure_solve [checkpoint.h5] [repeats]: the pressure solve's two
+// substitutions alone, on a checkpoint's pore network (or a generated dense
+// packing of 12,000 spheres), with 1 and 2 threads: the double-precision
+// substitution and the single-precision one (the mixed solve's correction),
+// each the fastest and the median of `repeats` calls, with the factor's size
+// and the memory it streams per call. The machine's noise (a VM) moves single
+// calls by 20%; the fastest of many is the figure to compare.
+#include "core/random.hpp"
+#include "io/checkpoint.hpp"
+#include "pfv/pore_network_builder.hpp"
+#include "pfv/pressure_solver.hpp"
+
+#include "packings.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <omp.h>
+#include <string>
+
+using namespace gouge;
+
+namespace {
+
+template <typename F>
+std::pair<double, double> time_calls(int repeats, F&& f) {
+  std::vector<double> t(repeats);
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t[r] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::sort(t.begin(), t.end());
+  return {t.front(), t[t.size() / 2]};
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  Scene scene;
+  if (argc > 1 && argv[1][0] != 0) {
+    scene = read_checkpoint(argv[1], nullptr, {});
+    std::printf("bench-pressure_solve: %s\n", argv[1]);
+  } else {
+    pfv::testing::RandomPackingSpec spec;
+    spec.count = 12000;
+    spec.cell = 2.3e-3;
+    scene = pfv::testing::random_packing(spec);
+    std::printf("bench-pressure_solve: generated dense packing\n");
+  }
+  const int repeats = argc > 2 ? std::stoi(argv[2]) : 40;
+  const pfv::PoreNetwork net = pfv::build_pore_network(pfv::mesh_frame_of(scene), {});
+  double rmin = 1;
+  for (double r : scene.particles.radius)
+    rmin = std::min(rmin, r);
+  const double dt = 0.5 * rmin * std::sqrt(2600 / 1e9), bulk_modulus = 2.2e9;
+  std::vector<double> storage(net.cell_count());
+  for (std::size_t c = 0; c < storage.size(); ++c)
+    storage[c] = net.fluid_volume[c] / (bulk_modulus * dt);
+  pfv::PressureSolver solver;
+  solver.set_precision({true});
+  solver.prepare(net, storage, {true, false});
+  pfv::CholeskyFactor& f = solver.factor();
+  const auto n = static_cast<std::size_t>(f.size());
+  Random rng(3);
+  std::vector<double> b(n), x(n);
+  for (double& v : b)
+    v = rng.uniform(-1, 1);
+  const double values = f.factor_nonzeros();
+  std::printf("%zu unknowns, factor %.3g values (%.0f MB double, %.0f MB single), %.0f%% in the "
+              "serial separators\n",
+              n, values, values * 8 / 1e6, values * 4 / 1e6, 100 * f.substitution().top_share());
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const auto d = time_calls(repeats, [&] { f.solve(b.data(), x.data()); });
+    const auto s = time_calls(repeats, [&] { f.solve_single(b.data(), x.data()); });
+    // Each substitution reads the factor twice (forward and backward sweep).
+    std::printf("threads %d: double %.3f ms (median %.3f, %.1f GB/s), single %.3f ms (median "
+                "%.3f, %.1f GB/s)\n",
+                threads, 1e3 * d.first, 1e3 * d.second, 2 * values * 8 / d.first / 1e9,
+                1e3 * s.first, 1e3 * s.second, 2 * values * 4 / s.first / 1e9);
+  }
+  return 0;
+}
