@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 
 namespace gouge::post {
 
@@ -81,7 +82,9 @@ int write_series_figure(const std::string& path, const SeriesTable& t,
   const int width = 1100, panel_h = 240, gap = 26, left = 150, right = 40, top = 60, bottom = 80;
   const int height = top + int(chosen.size()) * (panel_h + gap) - gap + bottom;
   Canvas canvas(width, height);
-  canvas.text(width / 2.0, 18, t.stage + " time series (" + t.path + ")", kBlack, 2, Align::Center);
+  // The file's name, not its path: a figure should not carry the machine's folders.
+  const std::string name = std::filesystem::path(t.path).filename().string();
+  canvas.text(width / 2.0, 18, t.stage + " time series (" + name + ")", kBlack, 2, Align::Center);
 
   for (std::size_t p = 0; p < chosen.size(); ++p) {
     const auto& cols = chosen[p];
