@@ -4,7 +4,7 @@ scripts of this folder on the same checkpoint, one after the other on this machi
 prints the ratios.
 
   tests/benchmarks/yade/compare.py CHECKPOINT.h5 [--config configs/paper.toml]
-      [--threads 1,2] [--bin build/bin] [--dem-steps 300] [--fluid-steps 20] [--skip-fluid]
+      [--threads 1,2] [--bin build/bin] [--dem-steps 300] [--fluid-steps 100] [--skip-fluid]
       [--logs DIR]
 
 What runs (in this order, one program at a time, for each thread count T):
@@ -92,7 +92,10 @@ def main():
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"))
     ap.add_argument("--yade", default="yade")
     ap.add_argument("--dem-steps", type=int, default=300)
-    ap.add_argument("--fluid-steps", type=int, default=20)
+    # gouge's coupled step is the difference of two runs (10 and 10 + N steps), whose
+    # first fluid step factorizes (1-1.5 s, +-0.3 s from run to run): with N = 20 that
+    # noise alone moved the step by 15 ms; 100 keeps it near 3 ms.
+    ap.add_argument("--fluid-steps", type=int, default=100)
     ap.add_argument("--skip-fluid", action="store_true")
     ap.add_argument("--logs", default=None, help="folder for the raw outputs (kept)")
     a = ap.parse_args()
