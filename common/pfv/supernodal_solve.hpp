@@ -9,8 +9,11 @@
 // only its ancestors, which are its own or the top's). Every floating-point
 // operation is the same whether one thread or two run the sets, so the result
 // does not depend on the thread count. Within a supernode the dense kernels run
-// over contiguous columns: the sweep streams the factor once each way, which is
-// what bounds its cost.
+// over contiguous columns, streaming the factor once each way; with 11,000 small
+// supernodes at the paper's size the per-supernode work, not the memory
+// bandwidth, bounds the cost (the loops here, BLAS only for large blocks). A
+// single-precision copy of the values halves what is streamed: the mixed
+// solve's corrections (PressureSolver).
 #pragma once
 
 #include <cstdint>
