@@ -111,6 +111,11 @@ void CholeskyFactor::solve_single(const double* b, double* x) {
   substitution_.solve_single(*factor_, b, x);
 }
 
+void CholeskyFactor::solve_single_permuted(const double* b, double* x) {
+  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  substitution_.solve_single_permuted(*factor_, b, x);
+}
+
 void CholeskyFactor::cholmod_reference_solve(const double* b, double* x) {
   if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
   cholmod_dense rhs;

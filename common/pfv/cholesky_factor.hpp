@@ -57,6 +57,8 @@ public:
   /// x ~ A^-1 b by the single-precision copy (about 7 significant digits; see
   /// SupernodalSolve::solve_single), bit-identical on one thread and two.
   void solve_single(const double* b, double* x);
+  /// The same with b and x in elimination order (position k holds unknown ordering()[k]).
+  void solve_single_permuted(const double* b, double* x);
   /// The same by CHOLMOD's own cholmod_solve2 (BLAS per supernode, one
   /// thread): the reference the substitution is tested against.
   void cholmod_reference_solve(const double* b, double* x);

@@ -90,14 +90,19 @@ private:
   /// jumps), per unknown, and every known cell's pressure: fixed until the
   /// boundary data or the system change.
   void update_boundary_terms(const PoreNetwork& net, const PressureBoundary& bc);
-  /// residual_ = rhs_ - A x; returns the componentwise backward error of x.
+  /// residual_ = rhs_elim_ - A x (elimination order); returns the componentwise
+  /// backward error of x.
   double backward_error(const std::vector<double>& x);
 
   SolvePrecision precision_;
   int last_corrections_ = 0;
   bool last_fell_back_ = false;
   double last_backward_error_ = 0;
-  // The unknowns' system row by row, for residuals: A x = diag x + sum coupling x_neighbour.
+  // The unknowns' system row by row in elimination order, for the mixed solve's
+  // residuals: (A x)_k = diag_k x_k + sum coupling x_neighbour.
+  std::vector<int> perm_;          ///< unknown at each elimination position
+  std::vector<std::int32_t> slot_; ///< per cell: its elimination position, -1 when known
+  std::vector<double> rhs_elim_;   ///< right-hand side in elimination order
   std::vector<double> diag_;
   std::vector<std::array<std::int32_t, 4>> neighbour_; ///< unknown, -1 for none
   std::vector<std::array<double, 4>> coupling_;

@@ -340,4 +340,17 @@ void SupernodalSolve::solve_single(const cholmod_factor& factor, const double* b
     x[perm ? perm[k] : k] = static_cast<double>(y[k]);
 }
 
+void SupernodalSolve::solve_single_permuted(const cholmod_factor& factor, const double* b,
+                                            double* x) {
+  check_setup(factor);
+  if (single_values_.size() != factor.xsize)
+    throw NumericalError("pfv: single-precision solve used before its setup");
+  float* y = single_.y.data();
+  for (int k = 0; k < n_; ++k)
+    y[k] = static_cast<float>(b[k]);
+  sweep(factor, single_values_.data(), single_);
+  for (int k = 0; k < n_; ++k)
+    x[k] = static_cast<double>(y[k]);
+}
+
 } // namespace gouge::pfv

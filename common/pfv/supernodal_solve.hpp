@@ -39,6 +39,8 @@ public:
   /// the memory traffic of solve() for about 7 significant digits (a
   /// correction in iterative refinement, not a solution by itself).
   void solve_single(const cholmod_factor_struct& factor, const double* b, double* x);
+  /// The same with b and x in the factor's elimination order (no permutation).
+  void solve_single_permuted(const cholmod_factor_struct& factor, const double* b, double* x);
   /// Share of the factor's values in the serial top part (diagnostic).
   double top_share() const { return top_share_; }
 
