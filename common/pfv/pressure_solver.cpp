@@ -77,22 +77,6 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
       diag[j] = floor;
     }
 
-  // The rows of A for residuals (mixed precision), renumbered after the factorization.
-  const std::vector<double>& diag_by_unknown = diag;
-  std::vector<std::array<std::int32_t, 4>> neighbour_by_unknown(n, {-1, -1, -1, -1});
-  std::vector<std::array<double, 4>> coupling_by_unknown(n, {0, 0, 0, 0});
-  for (int j = 0; j < n; ++j) {
-    const std::size_t c = cell_of[j];
-    for (int f = 0; f < 4; ++f) {
-      const std::int32_t e = net.cell_throat[c][f];
-      const auto t = static_cast<std::size_t>(e / 2);
-      const std::size_t other = static_cast<std::size_t>(net.throat_cells[t][1 - (e & 1)]);
-      if (other == c || row_[other] < 0) continue;
-      neighbour_by_unknown[j][f] = row_[other];
-      coupling_by_unknown[j][f] = -net.conductance[t];
-    }
-  }
-
   LowerCsc a;
   a.n = n;
   a.column_start.assign(n + 1, 0);
@@ -140,27 +124,37 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
   factor_.keep_single_precision(precision_.mixed);
   factor_.factorize(a, analysis_seconds, factorization_seconds, given.empty() ? nullptr : &given);
 
+  if (precision_.mixed) build_elimination_rows(net, diag);
+}
+
+void PressureSolver::build_elimination_rows(const PoreNetwork& net,
+                                            const std::vector<double>& diag) {
   // The mixed solve works in the factor's elimination order, which keeps a row's
   // neighbours close in memory (nested dissection) and needs no permutation
-  // around each single-precision substitution: the rows of A are renumbered.
+  // around each single-precision substitution.
   perm_ = factor_.ordering();
+  const auto n = static_cast<int>(perm_.size());
   std::vector<std::int32_t> position(n);
   for (int k = 0; k < n; ++k)
     position[perm_[k]] = k;
-  slot_.assign(nc, -1);
-  for (std::size_t c = 0; c < nc; ++c)
+  slot_.assign(row_.size(), -1);
+  for (std::size_t c = 0; c < row_.size(); ++c)
     if (row_[c] >= 0) slot_[c] = position[row_[c]];
   diag_.resize(n);
   neighbour_.assign(n, {-1, -1, -1, -1});
   coupling_.assign(n, {0, 0, 0, 0});
   for (int k = 0; k < n; ++k) {
     const int j = perm_[k];
-    diag_[k] = diag_by_unknown[j];
-    for (int f = 0; f < 4; ++f)
-      if (neighbour_by_unknown[j][f] >= 0) {
-        neighbour_[k][f] = position[neighbour_by_unknown[j][f]];
-        coupling_[k][f] = coupling_by_unknown[j][f];
-      }
+    const std::size_t c = cell_of_[j];
+    diag_[k] = diag[j];
+    for (int f = 0; f < 4; ++f) {
+      const std::int32_t e = net.cell_throat[c][f];
+      const auto t = static_cast<std::size_t>(e / 2);
+      const std::size_t other = static_cast<std::size_t>(net.throat_cells[t][1 - (e & 1)]);
+      if (other == c || row_[other] < 0) continue;
+      neighbour_[k][f] = slot_[other];
+      coupling_[k][f] = -net.conductance[t];
+    }
   }
 }
 
@@ -212,52 +206,55 @@ void PressureSolver::solve(const PoreNetwork& net, std::span<const double> old_p
       bc.gradient != boundary_of_terms_.gradient)
     update_boundary_terms(net, bc);
   const auto n = static_cast<std::int64_t>(cell_of_.size());
-  rhs_.resize(cell_of_.size());
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-  for (std::int64_t j = 0; j < n; ++j) {
+  const auto nc = static_cast<std::int64_t>(net.cell_count());
+  auto rhs_of = [&](std::int64_t j) {
     const std::size_t c = cell_of_[j];
-    rhs_[j] = storage_[c] * old_pressure[c] - volume_rate[c] + boundary_rhs_[j];
-  }
+    return storage_[c] * old_pressure[c] - volume_rate[c] + boundary_rhs_[j];
+  };
+  rhs_.resize(cell_of_.size());
   last_corrections_ = 0;
   last_fell_back_ = false;
-  const auto nc = static_cast<std::int64_t>(net.cell_count());
-  if (precision_.mixed && factor_.keeps_single_precision()) {
-    // In elimination order (see prepare): b, x, residual and correction.
-    x_.resize(cell_of_.size());
-    rhs_elim_.resize(cell_of_.size());
+  if (!(precision_.mixed && factor_.keeps_single_precision())) {
 #pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-    for (std::int64_t k = 0; k < n; ++k) {
-      const int j = perm_[k];
-      x_[k] = old_pressure[cell_of_[j]];
-      rhs_elim_[k] = rhs_[j];
-    }
-    correction_.resize(cell_of_.size());
-    for (;;) {
-      last_backward_error_ = backward_error(x_);
-      if (last_backward_error_ <= precision_.tolerance) break;
-      if (last_corrections_ == precision_.max_corrections) {
-        factor_.solve(rhs_.data(), rhs_.data());
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-        for (std::int64_t k = 0; k < n; ++k)
-          x_[k] = rhs_[perm_[k]];
-        last_fell_back_ = true;
-        break;
-      }
-      factor_.solve_single_permuted(residual_.data(), correction_.data());
-      ++last_corrections_;
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-      for (std::int64_t k = 0; k < n; ++k)
-        x_[k] += correction_[k];
-    }
+    for (std::int64_t j = 0; j < n; ++j)
+      rhs_[j] = rhs_of(j);
+    factor_.solve(rhs_.data(), rhs_.data());
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
     for (std::int64_t c = 0; c < nc; ++c)
-      pressure[c] = slot_[c] >= 0 ? x_[slot_[c]] : known_pressure_[c];
+      pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_pressure_[c];
     return;
   }
-  factor_.solve(rhs_.data(), rhs_.data());
+  // In elimination order (see build_elimination_rows): b, x, residual and correction.
+  x_.resize(cell_of_.size());
+  rhs_elim_.resize(cell_of_.size());
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
+  for (std::int64_t k = 0; k < n; ++k) {
+    const int j = perm_[k];
+    x_[k] = old_pressure[cell_of_[j]];
+    rhs_elim_[k] = rhs_of(j);
+  }
+  correction_.resize(cell_of_.size());
+  for (;;) {
+    last_backward_error_ = backward_error(x_);
+    if (last_backward_error_ <= precision_.tolerance) break;
+    if (last_corrections_ == precision_.max_corrections) {
+      for (std::int64_t k = 0; k < n; ++k)
+        rhs_[perm_[k]] = rhs_elim_[k];
+      factor_.solve(rhs_.data(), rhs_.data());
+      for (std::int64_t k = 0; k < n; ++k)
+        x_[k] = rhs_[perm_[k]];
+      last_fell_back_ = true;
+      break;
+    }
+    factor_.solve_single_permuted(residual_.data(), correction_.data());
+    ++last_corrections_;
+#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
+    for (std::int64_t k = 0; k < n; ++k)
+      x_[k] += correction_[k];
+  }
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
   for (std::int64_t c = 0; c < nc; ++c)
-    pressure[c] = row_[c] >= 0 ? rhs_[row_[c]] : known_pressure_[c];
+    pressure[c] = slot_[c] >= 0 ? x_[slot_[c]] : known_pressure_[c];
 }
 
 void PressureSolver::set_precision(const SolvePrecision& p) {

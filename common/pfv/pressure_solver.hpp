@@ -90,6 +90,8 @@ private:
   /// jumps), per unknown, and every known cell's pressure: fixed until the
   /// boundary data or the system change.
   void update_boundary_terms(const PoreNetwork& net, const PressureBoundary& bc);
+  /// The mixed solve's rows of A in the factor's elimination order (after factorizing).
+  void build_elimination_rows(const PoreNetwork& net, const std::vector<double>& diag);
   /// residual_ = rhs_elim_ - A x (elimination order); returns the componentwise
   /// backward error of x.
   double backward_error(const std::vector<double>& x);

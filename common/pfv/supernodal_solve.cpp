@@ -65,8 +65,6 @@ Supernodes<T> supernodes_of(const cholmod_factor& f, const T* x) {
           static_cast<const int*>(f.s),  x};
 }
 
-/// L y = y restricted to supernode k's columns, its updates of the rows below
-/// summed in `work`; those of top rows go to `top_buffer` when given.
 /// y = L^-1 y for a supernode's dense lower-triangular diagonal block (column
 /// major, leading dimension m): column by column, each an axpy the compiler
 /// vectorizes element by element (the scalar order of every element's updates).
@@ -328,29 +326,25 @@ void SupernodalSolve::solve(const cholmod_factor& factor, const double* b, doubl
 }
 
 void SupernodalSolve::solve_single(const cholmod_factor& factor, const double* b, double* x) {
+  single(factor, b, x, static_cast<const int*>(factor.Perm));
+}
+
+void SupernodalSolve::solve_single_permuted(const cholmod_factor& factor, const double* b,
+                                            double* x) {
+  single(factor, b, x, nullptr);
+}
+
+void SupernodalSolve::single(const cholmod_factor& factor, const double* b, double* x,
+                             const int* perm) {
   check_setup(factor);
   if (single_values_.size() != factor.xsize)
     throw NumericalError("pfv: single-precision solve used before its setup");
-  const int* perm = static_cast<const int*>(factor.Perm);
   float* y = single_.y.data();
   for (int k = 0; k < n_; ++k)
     y[k] = static_cast<float>(b[perm ? perm[k] : k]);
   sweep(factor, single_values_.data(), single_);
   for (int k = 0; k < n_; ++k)
     x[perm ? perm[k] : k] = static_cast<double>(y[k]);
-}
-
-void SupernodalSolve::solve_single_permuted(const cholmod_factor& factor, const double* b,
-                                            double* x) {
-  check_setup(factor);
-  if (single_values_.size() != factor.xsize)
-    throw NumericalError("pfv: single-precision solve used before its setup");
-  float* y = single_.y.data();
-  for (int k = 0; k < n_; ++k)
-    y[k] = static_cast<float>(b[k]);
-  sweep(factor, single_values_.data(), single_);
-  for (int k = 0; k < n_; ++k)
-    x[k] = static_cast<double>(y[k]);
 }
 
 } // namespace gouge::pfv

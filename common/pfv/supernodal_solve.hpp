@@ -56,6 +56,8 @@ private:
   template <typename T>
   void sweep(const cholmod_factor_struct& factor, const T* values, Workspace<T>& w) const;
   void check_setup(const cholmod_factor_struct& factor) const;
+  /// The single-precision substitution; b and x in elimination order when perm is null.
+  void single(const cholmod_factor_struct& factor, const double* b, double* x, const int* perm);
 
   int n_ = 0;
   std::size_t widest_ = 1;
