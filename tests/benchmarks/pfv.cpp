@@ -6,10 +6,10 @@
 // difference of their last pressures). The particles move by small random velocities (no DEM) so
 // that every fluid step solves a real right-hand side.
 #include "core/random.hpp"
-#include "io/checkpoint.hpp"
 #include "pfv/pfv_effect.hpp"
 
 // The dense packing generator of the PFV tests (jittered grid + overlap relaxation).
+#include "bench_scene.hpp"
 #include "packings.hpp"
 
 #include <chrono>
@@ -116,19 +116,8 @@ std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
 } // namespace
 
 int main(int argc, char** argv) {
-  Scene scene;
-  if (argc > 1 && argv[1][0] != 0) {
-    CheckpointInfo info;
-    scene = read_checkpoint(argv[1], &info, {});
-    std::printf("bench-pfv: %s (stage %s, step %lld)\n", argv[1], info.stage.c_str(),
-                static_cast<long long>(info.step));
-  } else {
-    pfv::testing::RandomPackingSpec spec;
-    spec.count = 12000;
-    spec.cell = 2.3e-3;
-    scene = pfv::testing::random_packing(spec);
-    std::printf("bench-pfv: generated dense packing\n");
-  }
+  const Scene scene =
+      testing::checkpoint_or_dense_packing(argc > 1 ? argv[1] : nullptr, "bench-pfv");
   const int steps = argc > 2 ? std::stoi(argv[2]) : 50;
   std::printf("porosity %.4f, gap %.4g m\n", pfv::testing::porosity(scene), scene.gap());
   for (int threads : {1, 2}) {

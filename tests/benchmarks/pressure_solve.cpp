@@ -3,14 +3,16 @@
 // packing of 12,000 spheres), with 1 and 2 threads: the double-precision
 // substitution and the single-precision one (the mixed solve's correction),
 // each the fastest and the median of `repeats` calls, with the factor's size
-// and the memory it streams per call. The machine's noise (a VM) moves single
-// calls by 20%; the fastest of many is the figure to compare.
+// and the memory it streams per call, and the machine's streaming read rate. The machine's noise (a
+// VM) moves single calls by 20%; the fastest of many is the figure to compare.
 #include "core/random.hpp"
-#include "io/checkpoint.hpp"
+#include "dem/time_step.hpp"
 #include "pfv/pore_network_builder.hpp"
 #include "pfv/pressure_solver.hpp"
 
-#include "packings.hpp"
+#include "bench_scene.hpp"
+
+#include <Eigen/Core>
 
 #include <algorithm>
 #include <chrono>
@@ -37,23 +39,12 @@ std::pair<double, double> time_calls(int repeats, F&& f) {
 } // namespace
 
 int main(int argc, char** argv) {
-  Scene scene;
-  if (argc > 1 && argv[1][0] != 0) {
-    scene = read_checkpoint(argv[1], nullptr, {});
-    std::printf("bench-pressure_solve: %s\n", argv[1]);
-  } else {
-    pfv::testing::RandomPackingSpec spec;
-    spec.count = 12000;
-    spec.cell = 2.3e-3;
-    scene = pfv::testing::random_packing(spec);
-    std::printf("bench-pressure_solve: generated dense packing\n");
-  }
+  const Scene scene =
+      testing::checkpoint_or_dense_packing(argc > 1 ? argv[1] : nullptr, "bench-pressure_solve");
   const int repeats = argc > 2 ? std::stoi(argv[2]) : 40;
   const pfv::PoreNetwork net = pfv::build_pore_network(pfv::mesh_frame_of(scene), {});
-  double rmin = 1;
-  for (double r : scene.particles.radius)
-    rmin = std::min(rmin, r);
-  const double dt = 0.5 * rmin * std::sqrt(2600 / 1e9), bulk_modulus = 2.2e9;
+  // The paper's step (f = 0.5, E = 1 GPa) and water.
+  const double dt = 0.5 * critical_time_step(scene.particles, 1e9), bulk_modulus = 2.2e9;
   std::vector<double> storage(net.cell_count());
   for (std::size_t c = 0; c < storage.size(); ++c)
     storage[c] = net.fluid_volume[c] / (bulk_modulus * dt);
@@ -80,5 +71,21 @@ int main(int argc, char** argv) {
                 threads, 1e3 * d.first, 1e3 * d.second, 2 * values * 8 / d.first / 1e9,
                 1e3 * s.first, 1e3 * s.second, 2 * values * 4 / s.first / 1e9);
   }
-  return 0;
+  // What the memory gives: a streaming read of 256 MB (Eigen's vectorized sum, one
+  // half per thread), the rate the substitutions would reach if bandwidth bound them.
+  std::vector<float> big(std::size_t(64) << 20, 1.0f);
+  double sink = 0;
+  for (int threads : {1, 2}) {
+    const auto t = time_calls(5, [&] {
+      double sum = 0;
+      const std::size_t part = big.size() / threads;
+#pragma omp parallel for num_threads(threads) reduction(+ : sum)
+      for (int p = 0; p < threads; ++p)
+        sum += Eigen::Map<const Eigen::VectorXf>(big.data() + p * part, Eigen::Index(part)).sum();
+      sink += sum;
+    });
+    std::printf("streaming read, %d thread%s: %.1f GB/s\n", threads, threads > 1 ? "s" : "",
+                big.size() * 4 / t.first / 1e9);
+  }
+  return sink > 0 ? 0 : 1;
 }

@@ -2,6 +2,9 @@
 
 #include "dem/plate_glue.hpp"
 #include "dem/time_step.hpp"
+#include "packings.hpp"
+
+#include <cstdio>
 
 namespace gouge::testing {
 
@@ -17,6 +20,21 @@ BenchScene load_bench_scene(const std::string& checkpoint, const std::string& co
                                       cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
   if (b.info.stage == "compact") glue_to_plates(b.scene, cfg.shear.glue_distance);
   return b;
+}
+
+Scene checkpoint_or_dense_packing(const char* checkpoint, const char* program) {
+  if (checkpoint && checkpoint[0] != 0) {
+    CheckpointInfo info;
+    Scene scene = read_checkpoint(checkpoint, &info, {});
+    std::printf("%s: %s (stage %s, step %lld)\n", program, checkpoint, info.stage.c_str(),
+                static_cast<long long>(info.step));
+    return scene;
+  }
+  pfv::testing::RandomPackingSpec spec;
+  spec.count = 12000;
+  spec.cell = 2.3e-3;
+  std::printf("%s: generated dense packing\n", program);
+  return pfv::testing::random_packing(spec);
 }
 
 } // namespace gouge::testing

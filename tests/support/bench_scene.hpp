@@ -20,4 +20,9 @@ struct BenchScene {
 /// `config` empty: configs/paper.toml.
 BenchScene load_bench_scene(const std::string& checkpoint, const std::string& config);
 
+/// The fluid benchmarks' packing: the checkpoint's scene, or (path null or empty) a
+/// generated dense packing of 12,000 spheres in the paper's 2.3 mm cell; prints
+/// which, headed by the program's name.
+Scene checkpoint_or_dense_packing(const char* checkpoint, const char* program);
+
 } // namespace gouge::testing
