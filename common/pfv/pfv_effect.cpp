@@ -102,11 +102,17 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
       continue;
     }
     CellVolumeBatch batch;
+    // Component by component (the sum vertex_position forms): through a Vec3 temporary
+    // GCC stores x and z separately and reloads them as a pair, a store-forwarding stall
+    // per vertex that cost more than the kernel.
+    const double lx = frame.cell_size.x(), lz = frame.cell_size.z();
     for (int l = 0; l < kGroup; ++l)
       for (int k = 0; k < 4; ++k) {
         const MeshVertex& v = cells[first + l][k];
-        const Vec3 x = frame.vertex_position(v);
-        batch.x[k][l] = x.x(), batch.y[k][l] = x.y(), batch.z[k][l] = x.z();
+        const Vec3& p = frame.position[v.particle];
+        batch.x[k][l] = p.x() + v.sx * lx;
+        batch.y[k][l] = p.y() + 0.0;
+        batch.z[k][l] = p.z() + v.sz * lz;
         batch.r[k][l] = frame.radius[v.particle];
       }
     interior_cell_volumes(batch, min_fluid_fraction);

@@ -66,18 +66,43 @@ Supernodes<T> supernodes_of(const cholmod_factor& f, const T* x) {
 }
 
 /// y = L^-1 y for a supernode's dense lower-triangular diagonal block (column
-/// major, leading dimension m): column by column, each an axpy the compiler
-/// vectorizes element by element (the scalar order of every element's updates).
+/// major, leading dimension m), four columns per pass over the rows below them:
+/// every element receives its updates one column at a time in column order, as a
+/// column-by-column axpy would (the same bits), but the rows are read and written
+/// once per four columns and four column streams are in flight at once.
 template <typename T>
 void diagonal_forward(const T* block, int m, int c, T* y) {
-  for (int j = 0; j < c; ++j) {
+  int j = 0;
+  for (; j + 4 <= c; j += 4) {
+    const T* __restrict c0 = block + static_cast<std::ptrdiff_t>(j) * m;
+    const T* __restrict c1 = c0 + m;
+    const T* __restrict c2 = c1 + m;
+    const T* __restrict c3 = c2 + m;
+    const T y0 = y[j] / c0[j];
+    y[j] = y0;
+    y[j + 1] -= c0[j + 1] * y0;
+    y[j + 2] -= c0[j + 2] * y0;
+    y[j + 3] -= c0[j + 3] * y0;
+    const T y1 = y[j + 1] / c1[j + 1];
+    y[j + 1] = y1;
+    y[j + 2] -= c1[j + 2] * y1;
+    y[j + 3] -= c1[j + 3] * y1;
+    const T y2 = y[j + 2] / c2[j + 2];
+    y[j + 2] = y2;
+    y[j + 3] -= c2[j + 3] * y2;
+    const T y3 = y[j + 3] / c3[j + 3];
+    y[j + 3] = y3;
+    T* __restrict rest = y;
+    for (int i = j + 4; i < c; ++i)
+      rest[i] = (((rest[i] - c0[i] * y0) - c1[i] * y1) - c2[i] * y2) - c3[i] * y3;
+  }
+  for (; j < c; ++j) {
     const T* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m;
     const T yj = y[j] / col[j];
     y[j] = yj;
-    T* __restrict rest = y + j + 1;
-    const T* __restrict below = col + j + 1;
-    for (int i = 0; i < c - j - 1; ++i)
-      rest[i] -= below[i] * yj;
+    T* __restrict rest = y;
+    for (int i = j + 1; i < c; ++i)
+      rest[i] -= col[i] * yj;
   }
 }
 
@@ -122,10 +147,21 @@ void forward_supernode(const Supernodes<T>& L, int k, T* y, T* work, T* top_buff
   if (static_cast<long>(below) * c >= kBlasMinValues) {
     gemv("N", &below, &c, T(1), block + c, &m, y + k1, T(0), work);
   } else {
+    // Column by column into each element, four columns per pass (as in diagonal_forward).
     std::fill(work, work + below, T(0));
-    for (int j = 0; j < c; ++j) {
+    T* __restrict t = work;
+    int j = 0;
+    for (; j + 4 <= c; j += 4) {
+      const T* __restrict c0 = block + static_cast<std::ptrdiff_t>(j) * m + c;
+      const T* __restrict c1 = c0 + m;
+      const T* __restrict c2 = c1 + m;
+      const T* __restrict c3 = c2 + m;
+      const T y0 = y[k1 + j], y1 = y[k1 + j + 1], y2 = y[k1 + j + 2], y3 = y[k1 + j + 3];
+      for (int i = 0; i < below; ++i)
+        t[i] = (((t[i] + c0[i] * y0) + c1[i] * y1) + c2[i] * y2) + c3[i] * y3;
+    }
+    for (; j < c; ++j) {
       const T* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m + c;
-      T* __restrict t = work;
       const T yj = y[k1 + j];
       for (int i = 0; i < below; ++i)
         t[i] += col[i] * yj;
