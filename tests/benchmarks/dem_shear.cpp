@@ -38,8 +38,10 @@ int main(int argc, char** argv) {
     const SceneConfig& cfg = input.config;
     const CheckpointInfo& info = input.info;
     const Scene& base = input.scene;
-    std::printf("bench-dem_shear: %zu particles from %s (stage %s), dt = %.3e s, %d steps\n",
-                base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, steps);
+    std::printf("bench-dem_shear: %zu particles from %s (stage %s), dt = %.3e s, %d steps\n"
+                "  %s\n",
+                base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, steps,
+                testing::thread_environment().c_str());
     double rate1 = 0;
     for (int threads : thread_counts) {
       omp_set_num_threads(threads);

@@ -67,8 +67,10 @@ int main(int argc, char** argv) {
     const double tau_ss = info.results.contains("tau_ss")
                               ? info.results.at("tau_ss")
                               : -base.plates[kTop].force.x() / base.cell.area();
-    std::printf("bench-step_costs: %zu particles from %s (stage %s), dt = %.3e s, %d threads\n",
-                base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, threads);
+    std::printf("bench-step_costs: %zu particles from %s (stage %s), dt = %.3e s, %d threads\n"
+                "  %s\n",
+                base.particles.size(), argv[1], info.stage.c_str(), base.clock.dt, threads,
+                testing::thread_environment().c_str());
 
     double dry = 0;
     {

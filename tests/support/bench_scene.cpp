@@ -5,6 +5,7 @@
 #include "packings.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 
 namespace gouge::testing {
 
@@ -26,15 +27,24 @@ Scene checkpoint_or_dense_packing(const char* checkpoint, const char* program) {
   if (checkpoint && checkpoint[0] != 0) {
     CheckpointInfo info;
     Scene scene = read_checkpoint(checkpoint, &info, {});
-    std::printf("%s: %s (stage %s, step %lld)\n", program, checkpoint, info.stage.c_str(),
-                static_cast<long long>(info.step));
+    std::printf("%s: %s (stage %s, step %lld)\n  %s\n", program, checkpoint, info.stage.c_str(),
+                static_cast<long long>(info.step), thread_environment().c_str());
     return scene;
   }
   pfv::testing::RandomPackingSpec spec;
   spec.count = 12000;
   spec.cell = 2.3e-3;
-  std::printf("%s: generated dense packing\n", program);
+  std::printf("%s: generated dense packing\n  %s\n", program, thread_environment().c_str());
   return pfv::testing::random_packing(spec);
+}
+
+std::string thread_environment() {
+  std::string line;
+  for (const char* name : {"OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "OPENBLAS_NUM_THREADS"}) {
+    const char* value = std::getenv(name);
+    line += (line.empty() ? "" : " ") + std::string(name) + "=" + (value ? value : "(unset)");
+  }
+  return line;
 }
 
 } // namespace gouge::testing
