@@ -94,8 +94,9 @@ public:
   /// Unknowns and non-zeros of the current Cholesky factor (0 before the first fluid step).
   std::size_t unknowns() const { return solver_.prepared() ? solver_.unknowns() : 0; }
   double factor_nonzeros() const { return solver_.factor_nonzeros(); }
-  /// Share of the factor that the solve's substitution runs on one thread (the top separators).
-  double serial_factor_share() const { return solver_.serial_factor_share(); }
+  /// Share of the factor in the top separators, above the two subtrees the substitution runs
+  /// side by side: one thread solves them.
+  double top_factor_share() const { return solver_.top_factor_share(); }
   /// Fluid force on each particle from the latest pressure field, N.
   std::span<const Vec3> particle_forces() const { return force_; }
   /// Fluid force on each plate from the latest pressure field, N.

@@ -78,7 +78,7 @@ public:
   bool is_known(std::size_t cell) const { return row_[cell] < 0; }
   std::size_t unknowns() const { return static_cast<std::size_t>(factor_.size()); }
   double factor_nonzeros() const { return factor_.factor_nonzeros(); }
-  double serial_factor_share() const { return factor_.substitution().top_share(); }
+  double top_factor_share() const { return factor_.substitution().top_share(); }
   const std::array<bool, 2>& plate_dirichlet() const { return dirichlet_; }
   /// The factor's ordering reference (see CholeskyFactor), part of the restart state.
   double metis_flops_per_unknown() const { return factor_.metis_flops_per_unknown(); }

@@ -43,6 +43,8 @@ public:
   void solve_single_permuted(const cholmod_factor_struct& factor, const double* b, double* x);
   /// Share of the factor's values in the serial top part (diagnostic).
   double top_share() const { return top_share_; }
+  /// Number of supernodes of the factor (diagnostic).
+  std::size_t supernodes() const { return set_[0].size() + set_[1].size() + set_[2].size(); }
 
 private:
   template <typename T>

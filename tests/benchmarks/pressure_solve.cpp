@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
     storage[c] = net.fluid_volume[c] / (bulk_modulus * dt);
   pfv::PressureSolver solver;
   solver.set_precision({true});
-  solver.prepare(net, storage, {true, false});
+  double assembly = 0, analysis = 0, factorization = 0;
+  solver.prepare(net, storage, {true, false}, -1, &assembly, &analysis, &factorization);
   pfv::CholeskyFactor& f = solver.factor();
   const auto n = static_cast<std::size_t>(f.size());
   Random rng(3);
@@ -58,9 +59,11 @@ int main(int argc, char** argv) {
   for (double& v : b)
     v = rng.uniform(-1, 1);
   const double values = f.factor_nonzeros();
-  std::printf("%zu unknowns, factor %.3g values (%.0f MB double, %.0f MB single), %.0f%% in the "
-              "serial separators\n",
-              n, values, values * 8 / 1e6, values * 4 / 1e6, 100 * f.substitution().top_share());
+  std::printf("%zu unknowns, factor %.3g values (%.0f MB double, %.0f MB single) in %zu "
+              "supernodes, %.0f%% in the top separators (one thread); analysis %.3f s, "
+              "factorization %.3f s\n",
+              n, values, values * 8 / 1e6, values * 4 / 1e6, f.substitution().supernodes(),
+              100 * f.substitution().top_share(), analysis, factorization);
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     const auto d = time_calls(repeats, [&] { f.solve(b.data(), x.data()); });

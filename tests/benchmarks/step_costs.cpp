@@ -113,9 +113,8 @@ int main(int argc, char** argv) {
       timed.double_fallbacks -= before.double_fallbacks;
       timed.fluid_steps -= before.fluid_steps;
       std::printf("  solve: %s\n", pfv::solve_precision_summary(cfg.fluid, timed).c_str());
-      std::printf("  factor: %.3g non-zeros, %.0f%% of them in the separators the solve runs on "
-                  "one thread\n",
-                  fluid->factor_nonzeros(), 100 * fluid->serial_factor_share());
+      std::printf("  factor: %.3g non-zeros, %.0f%% of them in the top separators (one thread)\n",
+                  fluid->factor_nonzeros(), 100 * fluid->top_factor_share());
       std::printf("  remesh %.3f s (triangulation %.3f, geometry %.3f, assembly %.3f, analysis "
                   "%.3f, factorization %.3f); every %lld steps: %.3f ms/step amortized\n",
                   remesh, before.triangulation / meshes, before.geometry / meshes,
