@@ -13,11 +13,14 @@ target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} BLAS::BLAS
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
-# The AVX2 kernels (core/simd_lanes.hpp) are chosen at run time, so only their own files
-# may use AVX2; no FMA contraction, so their lanes round exactly as the SSE2 path's.
+# The AVX2 and AVX-512 kernels (core/simd_lanes.hpp) are chosen at run time, so only their
+# own files may use those instructions; no FMA contraction, so their lanes round exactly as the SSE2 path's.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx512.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx512.cpp
+                            PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off")
 # The pressure solve's own dense loops (small supernodes) need the vectorizer, which
 # -O2 runs only on loops without a remainder; no -ffast-math, so the vector code
 # performs each element's operations in the scalar order and gives the same bits.

@@ -3,9 +3,13 @@
 
 namespace gouge::simd {
 
-enum class Lanes { sse2, avx2 };
+enum class Lanes { sse2, avx2, avx512 };
 
-/// AVX2 when this processor has it, otherwise SSE2 (asked once).
+/// AVX-512 (F and DQ) when this processor has it, else AVX2 when it has that, else SSE2
+/// (asked once).
 Lanes best_lanes();
+
+/// Whether this processor can run the kernels' path for `lanes`.
+bool supports(Lanes lanes);
 
 } // namespace gouge::simd

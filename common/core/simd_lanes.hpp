@@ -1,9 +1,10 @@
 // Lane types for kernels written once for several instruction sets (contact batch, cell
 // volumes): SSE2 (2 doubles) everywhere, AVX2 (4 doubles) in the files compiled with
-// -mavx2 (see common/CMakeLists.txt), chosen at run time by best_lanes(). The
-// types are in an anonymous namespace on purpose: each file that instantiates a kernel
-// with them gets its own copy, so an AVX2 instantiation can never be merged at link time
-// into a caller on the SSE2 path. No fused multiply-add anywhere: every lane rounds as
+// -mavx2 and AVX-512 (8 doubles) in those compiled with -mavx512f -mavx512dq (see
+// common/CMakeLists.txt), chosen at run time by best_lanes(). The types are in an
+// anonymous namespace on purpose: each file that instantiates a kernel with them gets its
+// own copy, so a wider instantiation can never be merged at link time into a caller on a
+// narrower path. No fused multiply-add anywhere: every lane rounds as
 // the scalar code does.
 #pragma once
 
@@ -57,6 +58,37 @@ struct Avx2 {
   /// mask ? a : b, lane by lane (mask all ones or all zeros).
   static V select(V mask, V a, V b) {
     return _mm256_or_pd(_mm256_and_pd(mask, a), _mm256_andnot_pd(mask, b));
+  }
+};
+#endif
+
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
+/// Eight doubles. Comparisons give all-ones or all-zeros lanes, as on the other two
+/// paths, so the kernels select and combine masks the same way; loads and stores are
+/// unaligned (a batch's arrays are aligned for AVX2 only).
+struct Avx512 {
+  using V = __m512d;
+  static constexpr int width = 8;
+  static V load(const double* p) { return _mm512_loadu_pd(p); }
+  static void store(double* p, V v) { _mm512_storeu_pd(p, v); }
+  static V splat(double a) { return _mm512_set1_pd(a); }
+  static V zero() { return _mm512_setzero_pd(); }
+  // All lanes masked in with a defined pass-through: _mm512_sqrt_pd's undefined one makes
+  // GCC 12 warn.
+  static V sqrt(V a) { return _mm512_mask_sqrt_pd(a, static_cast<__mmask8>(0xFF), a); }
+  static V abs(V a) { return _mm512_andnot_pd(_mm512_set1_pd(-0.0), a); }
+  static V mask(__mmask8 k) { return _mm512_castsi512_pd(_mm512_movm_epi64(k)); }
+  static V greater(V a, V b) { return mask(_mm512_cmp_pd_mask(a, b, _CMP_GT_OS)); }
+  static V less(V a, V b) { return mask(_mm512_cmp_pd_mask(a, b, _CMP_LT_OS)); }
+  static V equal(V a, V b) { return mask(_mm512_cmp_pd_mask(a, b, _CMP_EQ_OQ)); }
+  static V not_equal(V a, V b) { return mask(_mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ)); }
+  static V both(V a, V b) { return _mm512_and_pd(a, b); }
+  static V negate(V mask) {
+    return _mm512_xor_pd(mask, _mm512_castsi512_pd(_mm512_set1_epi32(-1)));
+  }
+  /// mask ? a : b, lane by lane (mask all ones or all zeros).
+  static V select(V mask, V a, V b) {
+    return _mm512_or_pd(_mm512_and_pd(mask, a), _mm512_andnot_pd(mask, b));
   }
 };
 #endif

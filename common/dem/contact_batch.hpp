@@ -15,7 +15,7 @@ namespace gouge {
 /// effect (normal from the branch vector, lever arms r − δ/2).
 struct ContactBatch {
   static constexpr int capacity = 32;  ///< lanes; a multiple of kLaneGroup
-  static constexpr int kLaneGroup = 4; ///< the batch size is padded to a multiple of this
+  static constexpr int kLaneGroup = 8; ///< the batch size is padded to a multiple of this
   int size = 0;
   // Inputs, per lane.
   alignas(32) double dx[capacity], dy[capacity], dz[capacity];    ///< m, branch vector i → j

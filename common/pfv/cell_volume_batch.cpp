@@ -6,9 +6,13 @@ namespace gouge::pfv {
 
 void interior_cell_volumes_avx2(CellVolumeBatch& b,
                                 double min_fluid_fraction); // cell_volume_batch_avx2.cpp
+void interior_cell_volumes_avx512(CellVolumeBatch& b,
+                                  double min_fluid_fraction); // cell_volume_batch_avx512.cpp
 
 void interior_cell_volumes(simd::Lanes lanes, CellVolumeBatch& b, double min_fluid_fraction) {
-  if (lanes == simd::Lanes::avx2)
+  if (lanes == simd::Lanes::avx512)
+    interior_cell_volumes_avx512(b, min_fluid_fraction);
+  else if (lanes == simd::Lanes::avx2)
     interior_cell_volumes_avx2(b, min_fluid_fraction);
   else
     cell_volume_kernel::volumes<simd::Sse2>(b, min_fluid_fraction);

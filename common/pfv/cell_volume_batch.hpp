@@ -1,6 +1,6 @@
 // cell_volume (pore_geometry.hpp) for interior cells (four spheres, no plate vertex),
-// several cells per instruction: four with AVX2 when the processor has it, two with SSE2
-// (core/simd.hpp). Every lane performs the scalar operations of cell_volume and
+// several cells per instruction: eight with AVX-512, four with AVX2 when the processor has
+// them, two with SSE2 (core/simd.hpp). Every lane performs the scalar operations of cell_volume and
 // upper_atan2 in the same order (selects instead of branches, no fused multiply-add), so
 // the volumes are bit-identical to the one-cell path whatever the instruction set, and the
 // once-per-step update of every cell's volume costs a fraction of the scalar loop's.
@@ -13,16 +13,17 @@ namespace gouge::pfv {
 /// A group of interior cells: vertex k of lane l at (x, y, z)[k][l] (its image position)
 /// with radius r[k][l]; outputs per lane.
 struct CellVolumeBatch {
-  static constexpr int capacity = 4;
-  alignas(32) double x[4][capacity], y[4][capacity], z[4][capacity]; ///< m
-  alignas(32) double r[4][capacity];                                 ///< m
-  alignas(32) double fluid[capacity];                                ///< m³, CellVolume::fluid
-  alignas(32) double signed_region[capacity]; ///< m³, CellVolume::signed_region
+  static constexpr int capacity = 8;
+  alignas(64) double x[4][capacity], y[4][capacity], z[4][capacity]; ///< m
+  alignas(64) double r[4][capacity];                                 ///< m
+  alignas(64) double fluid[capacity];                                ///< m³, CellVolume::fluid
+  alignas(64) double signed_region[capacity]; ///< m³, CellVolume::signed_region
 };
 
 /// CellVolume::fluid and signed_region of every lane (all capacity lanes are used).
 void interior_cell_volumes(CellVolumeBatch& b, double min_fluid_fraction);
-/// The same with a chosen instruction set (avx2 only where simd::best_lanes() says so).
+/// The same with a chosen instruction set (avx2 or avx512 only where simd::best_lanes()
+/// says so).
 void interior_cell_volumes(simd::Lanes lanes, CellVolumeBatch& b, double min_fluid_fraction);
 
 } // namespace gouge::pfv

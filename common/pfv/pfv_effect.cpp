@@ -81,45 +81,60 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
   const auto nc = static_cast<std::int64_t>(net.cell_count());
   fluid.resize(nc);
   if (region) region->resize(nc);
-  // Groups of consecutive cells: a group of interior cells goes through the batched
-  // kernel, any other cell through cell_volume (both give the same bits).
-  constexpr int kGroup = CellVolumeBatch::capacity;
-  const std::int64_t groups = (nc + kGroup - 1) / kGroup;
+  // Fixed chunks of cells; in each, the interior cells go through the batched kernel as
+  // they come, capacity at a time (the last batch padded with copies of its first cell),
+  // any other cell through cell_volume. Both give the same bits, so neither the chunks
+  // nor the batches change a volume.
+  constexpr std::int64_t kChunk = 512;
+  constexpr int kLanes = CellVolumeBatch::capacity;
+  const std::int64_t chunks = (nc + kChunk - 1) / kChunk;
   const auto& cells = net.topology.cells;
+  const double lx = frame.cell_size.x(), lz = frame.cell_size.z();
 #pragma omp parallel for schedule(static) if (nc >= min_parallel_items())
-  for (std::int64_t g = 0; g < groups; ++g) {
-    const std::int64_t first = g * kGroup, last = std::min(nc, first + kGroup);
-    bool interior = last - first == kGroup;
-    for (std::int64_t c = first; c < last && interior; ++c)
+  for (std::int64_t g = 0; g < chunks; ++g) {
+    const std::int64_t first = g * kChunk, last = std::min(nc, first + kChunk);
+    CellVolumeBatch batch;
+    std::int64_t lane_cell[kLanes];
+    int lanes = 0;
+    const auto run = [&] {
+      for (int l = lanes; l < kLanes; ++l) // padding: results not used
+        for (int k = 0; k < 4; ++k) {
+          batch.x[k][l] = batch.x[k][0], batch.y[k][l] = batch.y[k][0];
+          batch.z[k][l] = batch.z[k][0], batch.r[k][l] = batch.r[k][0];
+        }
+      interior_cell_volumes(batch, min_fluid_fraction);
+      for (int l = 0; l < lanes; ++l) {
+        fluid[lane_cell[l]] = batch.fluid[l];
+        if (region) (*region)[lane_cell[l]] = batch.signed_region[l];
+      }
+      lanes = 0;
+    };
+    for (std::int64_t c = first; c < last; ++c) {
+      bool interior = true;
       for (const MeshVertex& v : cells[c])
         interior = interior && !v.is_plate();
-    if (!interior) {
-      for (std::int64_t c = first; c < last; ++c) {
+      if (!interior) {
         const CellVolume v = cell_volume(frame, cells[c], min_fluid_fraction);
         fluid[c] = v.fluid;
         if (region) (*region)[c] = v.signed_region;
+        continue;
       }
-      continue;
-    }
-    CellVolumeBatch batch;
-    // Component by component (the sum vertex_position forms): through a Vec3 temporary
-    // GCC stores x and z separately and reloads them as a pair, a store-forwarding stall
-    // per vertex that cost more than the kernel.
-    const double lx = frame.cell_size.x(), lz = frame.cell_size.z();
-    for (int l = 0; l < kGroup; ++l)
+      // Component by component (the sum vertex_position forms): through a Vec3 temporary
+      // GCC stores x and z separately and reloads them as a pair, a store-forwarding
+      // stall per vertex that cost more than the kernel.
+      const int l = lanes++;
+      lane_cell[l] = c;
       for (int k = 0; k < 4; ++k) {
-        const MeshVertex& v = cells[first + l][k];
+        const MeshVertex& v = cells[c][k];
         const Vec3& p = frame.position[v.particle];
         batch.x[k][l] = p.x() + v.sx * lx;
         batch.y[k][l] = p.y() + 0.0;
         batch.z[k][l] = p.z() + v.sz * lz;
         batch.r[k][l] = frame.radius[v.particle];
       }
-    interior_cell_volumes(batch, min_fluid_fraction);
-    for (int l = 0; l < kGroup; ++l) {
-      fluid[first + l] = batch.fluid[l];
-      if (region) (*region)[first + l] = batch.signed_region[l];
+      if (lanes == kLanes) run();
     }
+    if (lanes > 0) run();
   }
 }
 

@@ -121,6 +121,11 @@ TEST(ContactBatch, Sse2LanesMatchTheOneContactLawBitForBit) {
 }
 
 TEST(ContactBatch, Avx2LanesMatchTheOneContactLawBitForBit) {
-  if (simd::best_lanes() != ContactLanes::avx2) GTEST_SKIP() << "no AVX2 on this processor";
+  if (!simd::supports(ContactLanes::avx2)) GTEST_SKIP() << "no AVX2 on this processor";
   check_lanes(ContactLanes::avx2);
+}
+
+TEST(ContactBatch, Avx512LanesMatchTheOneContactLawBitForBit) {
+  if (!simd::supports(ContactLanes::avx512)) GTEST_SKIP() << "no AVX-512 on this processor";
+  check_lanes(ContactLanes::avx512);
 }

@@ -95,8 +95,13 @@ TEST(CellVolumeBatch, Sse2LanesMatchTheOneCellVolumesBitForBit) {
 }
 
 TEST(CellVolumeBatch, Avx2LanesMatchTheOneCellVolumesBitForBit) {
-  if (simd::best_lanes() != simd::Lanes::avx2) GTEST_SKIP() << "no AVX2 on this processor";
+  if (!simd::supports(simd::Lanes::avx2)) GTEST_SKIP() << "no AVX2 on this processor";
   check_lanes(simd::Lanes::avx2);
+}
+
+TEST(CellVolumeBatch, Avx512LanesMatchTheOneCellVolumesBitForBit) {
+  if (!simd::supports(simd::Lanes::avx512)) GTEST_SKIP() << "no AVX-512 on this processor";
+  check_lanes(simd::Lanes::avx512);
 }
 
 } // namespace gouge::pfv
