@@ -12,14 +12,21 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   const double limit2 = 0.25 * params_.skin * params_.skin;
   const auto& pos = scene.particles.position;
   const std::size_t n = pos.size();
-  const Vec3 inverse = scene.cell.inverse_size();
+  const Vec3 inverse = scene.cell.inverse_size(), size = scene.cell.size;
   int exceeded = 0;
+  // Cell::shortest and squaredNorm component by component (the same operations): through
+  // Vec3 temporaries GCC stores x and z apart and reloads them as a pair, a
+  // store-forwarding stall per particle in a loop that runs every step.
 #pragma omp parallel for schedule(static)                                                          \
     reduction(|                                                                                    \
               : exceeded) if (std::ptrdiff_t(n) >= min_parallel_items())
   for (std::size_t p = 0; p < n; ++p) {
-    if (scene.cell.shortest(pos[p] - reference_positions_[p], inverse).squaredNorm() > limit2)
-      exceeded = 1;
+    const Vec3 &a = pos[p], &b = reference_positions_[p];
+    double dx = a.x() - b.x(), dz = a.z() - b.z();
+    const double dy = a.y() - b.y();
+    dx -= size.x() * std::nearbyint(dx * inverse.x());
+    dz -= size.z() * std::nearbyint(dz * inverse.z());
+    if ((dx * dx + dy * dy) + dz * dz > limit2) exceeded = 1;
   }
   if (exceeded) return true;
   for (int k = 0; k < 2; ++k)

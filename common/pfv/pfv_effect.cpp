@@ -220,10 +220,17 @@ MeshFrame PfvEffect::frame_of(const Scene& scene, const MeshFrame& reference) co
   const std::size_t n = scene.particles.size();
   f.position.resize(n);
   const auto np = static_cast<std::int64_t>(n);
+  const Vec3 size = scene.cell.size;
+  // ref + Cell::shortest(position - ref), component by component (the same operations;
+  // through Vec3 temporaries GCC stores x and z apart and reloads them as a pair).
 #pragma omp parallel for schedule(static) if (np >= min_parallel_items())
   for (std::int64_t p = 0; p < np; ++p) {
-    const Vec3& ref = reference.position[p];
-    f.position[p] = ref + scene.cell.shortest(scene.particles.position[p] - ref);
+    const Vec3 &ref = reference.position[p], &x = scene.particles.position[p];
+    double dx = x.x() - ref.x(), dz = x.z() - ref.z();
+    const double dy = x.y() - ref.y();
+    dx -= size.x() * std::nearbyint(dx / size.x());
+    dz -= size.z() * std::nearbyint(dz / size.z());
+    f.position[p] = Vec3(ref.x() + dx, ref.y() + dy, ref.z() + dz);
   }
   f.radius = scene.particles.radius;
   f.cell_size = scene.cell.size;
