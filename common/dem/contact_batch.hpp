@@ -1,10 +1,10 @@
 // The linear Coulomb law of linear_coulomb_contact.hpp on a batch of particle-particle
 // contacts in structure-of-arrays form, several contacts per instruction: two with SSE2,
-// four with AVX2 when the processor has it (chosen once, at run time). Independent
-// contacts side by side let the long sqrt → div → rotation → sqrt → div chain of one
-// contact overlap with its neighbours'. Every lane performs exactly the scalar operations
-// of update_contact in the same order (selects instead of branches, no fused
-// multiply-add), so both paths give results bit-identical to the one-contact law.
+// four with AVX2 and eight with AVX-512 when the processor has them (chosen once, at run
+// time). Independent contacts side by side let the long sqrt → div → rotation → sqrt →
+// div chain of one contact overlap with its neighbours'. Every lane performs exactly the
+// scalar operations of update_contact in the same order (selects instead of branches, no
+// fused multiply-add), so every path gives results bit-identical to the one-contact law.
 #pragma once
 
 #include "core/simd.hpp"

@@ -1,5 +1,6 @@
 // The body of interior_cell_volumes for any lane type of core/simd_lanes.hpp. Included only
-// by cell_volume_batch.cpp (SSE2) and cell_volume_batch_avx2.cpp (AVX2).
+// by cell_volume_batch.cpp (SSE2), cell_volume_batch_avx2.cpp (AVX2) and
+// cell_volume_batch_avx512.cpp (AVX-512).
 #pragma once
 
 #include "core/simd_lanes.hpp"
