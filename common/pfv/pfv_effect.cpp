@@ -119,9 +119,9 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
         if (region) (*region)[c] = v.signed_region;
         continue;
       }
-      // Component by component (the sum vertex_position forms): through a Vec3 temporary
-      // GCC stores x and z separately and reloads them as a pair, a store-forwarding
-      // stall per vertex that cost more than the kernel.
+      // Component by component, the sum vertex_position forms (its shift's y is the + 0.0):
+      // through a Vec3 temporary GCC stores x and z separately and reloads them as a pair,
+      // a store-forwarding stall per vertex that cost more than the kernel.
       const int l = lanes++;
       lane_cell[l] = c;
       for (int k = 0; k < 4; ++k) {
