@@ -27,8 +27,9 @@ Scene checkpoint_or_dense_packing(const char* checkpoint, const char* program);
 
 /// The environment that sets how the benchmark's threads wait and how many BLAS
 /// threads it has, as one line ("OMP_WAIT_POLICY=PASSIVE GOMP_SPINCOUNT=(unset) ..."):
-/// on this kind of VM a parallel region costs about 29 us with PASSIVE and 3 us with
-/// the default policy, so the figures are only comparable with it printed beside them.
+/// on this kind of VM a coupled step ran 20% slower with PASSIVE than with the default
+/// policy (README, cost section), so the figures are only comparable with it printed
+/// beside them.
 std::string thread_environment();
 
 } // namespace gouge::testing
