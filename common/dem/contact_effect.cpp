@@ -102,18 +102,20 @@ void ContactEffect::add_forces(Scene& scene) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
 
   // Pass 1, per thread over a fixed range of particles i and their own contacts (i, j > i)
-  // in list order: the law, the reaction on i summed in list order, the action on j stored
-  // for pass 2. The touching particle pairs go through the law in batches (see
+  // in list order: the law, the reaction on i summed in list order (reactions_), the action on j
+  // stored for pass 2. The touching particle pairs go through the law in batches (see
   // ContactBatch); plate contacts, few, one at a time. Each particle's sums are formed in
   // the same order whatever the range it falls in, so the thread count changes nothing.
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
   bodies_.resize(P.size());
+  reactions_.resize(P.size());
 #pragma omp parallel num_threads(team)
   {
 #pragma omp for schedule(static)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const Vec3& x = P.position[p];
       bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
+      reactions_[p] = Reaction{};
     }
     // Ranges of equal contact counts (the work), cut at particle boundaries; the last
     // range runs to n whatever contacts its tail particles have.
@@ -134,37 +136,26 @@ void ContactEffect::add_forces(Scene& scene) {
       Vec3 force, arm_moment;
     } plate_result[ContactBatch::capacity];
     int plate_size = 0;
-    // Running sums for particle `owner` (the reaction of its contacts so far).
-    std::ptrdiff_t owner = i_begin;
-    Vec3 fi = Vec3::Zero(), ti = Vec3::Zero();
-    auto finish_particles_before = [&](std::ptrdiff_t i) {
-      for (; owner < i; ++owner) {
-        P.force[owner] += fi;
-        P.torque[owner] += ti;
-        fi.setZero();
-        ti.setZero();
-      }
-    };
     auto flush = [&] {
       batch.pad();
       update_contact_batch(batch, ratio, tan_phi, dt);
       for (int e = 0; e < order_size; ++e) {
         const std::int32_t k = order_k[e];
-        finish_particles_before(contacts[k].i);
+        Contact& c = contacts[k];
+        Reaction& reaction = reactions_[c.i];
         const int l = order_lane[e];
         if (l < 0) {
           const PlateResult& r = plate_result[-1 - l];
-          fi -= r.force;
-          ti -= r.arm_moment;
+          reaction.force -= r.force;
+          reaction.torque -= r.arm_moment;
           continue;
         }
-        Contact& c = contacts[k];
         c.normal = Vec3(batch.nx[l], batch.ny[l], batch.nz[l]);
         c.normal_force = batch.fn[l];
         c.shear_force = Vec3(batch.sx[l], batch.sy[l], batch.sz[l]);
         const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
-        fi -= force;
-        ti -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
+        reaction.force -= force;
+        reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
         JSideResult& r = results_[k];
         r.force = force;
         r.torque = Vec3(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
@@ -191,14 +182,17 @@ void ContactEffect::add_forces(Scene& scene) {
         dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
         const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
         const double reach = ri + rj;
-        if (dist2 >= reach * reach) {
-          if (c.touching()) { // contact lost: no force, no history (new pairs start at 0)
-            c = Contact{c.i, c.j};
-            results_[k] = JSideResult{};
-          }
-          continue;
+        const bool touch = dist2 < reach * reach;
+        // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
+        // `&` keeps the touching test itself out of it.
+        if (!touch & c.touching()) {
+          c = Contact{c.i, c.j};
+          results_[k] = JSideResult{};
         }
-        const int l = batch.size++;
+        // Branch-free compaction: the pair fills the next lane whether it touches or not,
+        // and only a touching pair keeps it (about a third of the candidates do not touch,
+        // in no order a branch predictor could learn).
+        const int l = batch.size;
         batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
         batch.dist2[l] = dist2;
         batch.reach[l] = reach;
@@ -212,7 +206,9 @@ void ContactEffect::add_forces(Scene& scene) {
         batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
         batch.osz[l] = c.shear_force.z();
         order_k[order_size] = k;
-        order_lane[order_size++] = l;
+        order_lane[order_size] = l;
+        batch.size += touch;
+        order_size += touch;
       } else {
         const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
         const double face = scene.plates[plate].position.y();
@@ -243,13 +239,13 @@ void ContactEffect::add_forces(Scene& scene) {
       if (order_size == ContactBatch::capacity) flush();
     }
     flush();
-    finish_particles_before(i_end);
   }
 
   const double t1 = now();
   timings_.contact_law += t1 - t0;
-  // Pass 2, per particle j: the actions of its contacts (i < j, j), in list order. Pairs
-  // that do not touch hold zero results, so they add nothing and need no test.
+  // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions of
+  // its contacts (i < j, j), each sum in list order. Pairs that do not touch hold zero
+  // results, so they add nothing and need no test.
 #pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t j = 0; j < n; ++j) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -258,6 +254,8 @@ void ContactEffect::add_forces(Scene& scene) {
       f += r.force;
       t += r.torque;
     }
+    P.force[j] += reactions_[j].force;
+    P.torque[j] += reactions_[j].torque;
     P.force[j] += f;
     P.torque[j] += t;
   }

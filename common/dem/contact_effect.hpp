@@ -63,6 +63,13 @@ private:
     Vec3 spin;              ///< rad/s
   };
   std::vector<BodyState> bodies_;
+  /// Per particle i, the sum of the reactions −F of its own contacts (i, ·) in list order,
+  /// from zero: pass 1 forms them as the batches come back, pass 2 adds them.
+  struct Reaction {
+    Vec3 force = Vec3::Zero();  ///< N
+    Vec3 torque = Vec3::Zero(); ///< N m
+  };
+  std::vector<Reaction> reactions_;
   /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
