@@ -24,6 +24,7 @@ find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage)
 find_package(GTest REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED) # its allocator hooks
 find_package(BLAS REQUIRED) # the pressure solve's dense kernels (as CHOLMOD's)
 
 execute_process(COMMAND git describe --always --dirty

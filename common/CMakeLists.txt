@@ -10,7 +10,7 @@ target_include_directories(gouge_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHO
 target_compile_definitions(gouge_common PUBLIC CGAL_DISABLE_ROUNDING_MATH_CHECK)
 target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus CLI11::CLI11 CGAL::CGAL
-                      ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} BLAS::BLAS
+                      ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} BLAS::BLAS
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
 # The AVX2 and AVX-512 kernels (core/simd_lanes.hpp) are chosen at run time, so only their

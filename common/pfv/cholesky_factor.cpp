@@ -1,10 +1,12 @@
 #include "pfv/cholesky_factor.hpp"
 
 #include "core/errors.hpp"
+#include "core/large_blocks.hpp"
 
 #include <cholmod.h>
 #include <chrono>
 #include <cstring>
+#include <mutex>
 #include <string>
 
 namespace gouge::pfv {
@@ -13,9 +15,23 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
+/// CHOLMOD allocates through SuiteSparse's global hooks: point them, once and before any
+/// CHOLMOD allocation, at large_blocks (huge pages for the factor, which every remesh frees
+/// and allocates anew). Never changed back, so every block is freed by the allocator that
+/// made it.
+void use_large_blocks_for_cholmod() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    SuiteSparse_config.malloc_func = large_block_malloc;
+    SuiteSparse_config.calloc_func = large_block_calloc;
+    SuiteSparse_config.realloc_func = large_block_realloc;
+    SuiteSparse_config.free_func = large_block_free;
+  });
+}
 } // namespace
 
 CholeskyFactor::CholeskyFactor() : common_(new cholmod_common) {
+  use_large_blocks_for_cholmod();
   cholmod_start(common_);
   common_->supernodal = CHOLMOD_SUPERNODAL;
   common_->print = 0;

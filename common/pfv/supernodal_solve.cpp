@@ -293,7 +293,7 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
 }
 
 void SupernodalSolve::release_single() {
-  std::vector<float>().swap(single_values_);
+  decltype(single_values_)().swap(single_values_);
   single_ = Workspace<float>();
 }
 

@@ -16,6 +16,8 @@
 // solve's corrections (PressureSolver).
 #pragma once
 
+#include "core/large_blocks.hpp"
+
 #include <cstdint>
 #include <vector>
 
@@ -67,7 +69,8 @@ private:
   std::vector<std::uint8_t> top_col_; ///< per column: 1 if its supernode is in the top
   Workspace<double> double_;
   Workspace<float> single_;
-  std::vector<float> single_values_; ///< the factor's values in single precision
+  /// The factor's values in single precision (tens of MB, made anew at each remesh).
+  std::vector<float, LargeBlockAllocator<float>> single_values_;
   double top_share_ = 0;
 };
 
