@@ -2,7 +2,9 @@
 // checkpoint's packing, from steady Darcy flow through its PFV pore network
 // (k_y: pressure difference between the plates; k_x, k_z: a macroscopic
 // gradient across the periodic directions). Prints "k_x k_y k_z" in m^2 and
-// writes them, with the core values and porosities, to a CSV.
+// writes them, with the core values and porosities, to a CSV; with --slabs N
+// also the profile across the gap (porosity, k_x, k_y, k_z per slab) to
+// <CSV stem>-profile.csv.
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
 #include "io/checkpoint.hpp"
@@ -10,6 +12,8 @@
 #include "pfv/permeability.hpp"
 #include "pfv/pore_network_builder.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,16 +22,21 @@ using namespace gouge;
 
 int main(int argc, char** argv) {
   std::string csv;
+  int slabs = 0;
   StageSpec spec{"gouge-permeability",
                  "Permeability k_x k_y k_z (m^2) of a checkpoint's packing (PFV network)",
                  false,
                  true,
                  false,
                  false,
-                 [&csv](CLI::App& app) {
+                 [&csv, &slabs](CLI::App& app) {
                    app.add_option("--out", csv, "CSV file (default: <in stem>-permeability.csv)");
+                   app.add_option("--slabs", slabs,
+                                  "also the profile across the gap in N equal slabs, to "
+                                  "<CSV stem>-profile.csv (default 0: none)")
+                       ->check(CLI::Range(0, 1000));
                  }};
-  return run_stage(argc, argv, spec, [&csv](const StageOptions& o) {
+  return run_stage(argc, argv, spec, [&csv, &slabs](const StageOptions& o) {
     CheckpointInfo info;
     const Scene scene = read_checkpoint(o.in, &info, {});
     // The fluid's viscosity comes from --config, else from the config the checkpoint was made with.
@@ -39,13 +48,17 @@ int main(int argc, char** argv) {
       csv = (p.parent_path() / (p.stem().string() + "-permeability.csv")).string();
     }
     prepare_output_path(csv, o.in, false);
+    const std::string profile_csv = (std::filesystem::path(csv).parent_path() /
+                                     (std::filesystem::path(csv).stem().string() + "-profile.csv"))
+                                        .string();
+    if (slabs > 0) prepare_output_path(profile_csv, o.in, false);
 
     pfv::MeshFrame frame = pfv::mesh_frame_of(scene);
     pfv::NetworkOptions opt;
     opt.viscosity = cfg.fluid.viscosity;
     opt.min_fluid_fraction = cfg.fluid.min_fluid_fraction;
     const pfv::PoreNetwork net = pfv::build_pore_network(std::move(frame), opt);
-    const pfv::PermeabilityResult r = pfv::measure_permeability(net);
+    const pfv::PermeabilityResult r = pfv::measure_permeability(net, slabs);
 
     std::printf("%.6e %.6e %.6e\n", r.kx, r.ky, r.kz);
     std::fflush(stdout);
@@ -70,5 +83,42 @@ int main(int argc, char** argv) {
       if (!out) throw UserError(csv + ": write failed");
     }
     std::filesystem::rename(tmp, csv);
+    if (slabs == 0) return;
+
+    // The profile, and what the layering alone makes of it: slabs side by side for k_x
+    // (arithmetic mean), in series for k_y (harmonic mean).
+    double kx_mean = 0, ky_harmonic = 0, ratio_min = INFINITY, ratio_max = 0;
+    int ky_slabs = 0;
+    const std::string profile_tmp = profile_csv + ".tmp";
+    {
+      std::ofstream out(profile_tmp);
+      if (!out) throw UserError(profile_csv + ": cannot write");
+      out << "slab [1],y_low [m],y_high [m],porosity_fluid_cells [1],pore_cells [1],k_x [m^2],"
+             "k_y [m^2],k_z [m^2]\n";
+      for (std::size_t b = 0; b < r.profile.size(); ++b) {
+        const pfv::PermeabilitySlab& s = r.profile[b];
+        char line[400];
+        std::snprintf(line, sizeof line, "%zu,%.9e,%.9e,%.6f,%zu,%.9e,%.9e,%.9e\n", b, s.y_low,
+                      s.y_high, s.porosity, s.cells, s.kx, s.ky, s.kz);
+        out << line;
+        kx_mean += s.kx / static_cast<double>(r.profile.size());
+        if (std::isfinite(s.ky)) {
+          ky_harmonic += 1 / s.ky;
+          ++ky_slabs;
+          ratio_min = std::min(ratio_min, s.kx / s.ky);
+          ratio_max = std::max(ratio_max, s.kx / s.ky);
+        }
+      }
+      if (!out) throw UserError(profile_csv + ": write failed");
+    }
+    std::filesystem::rename(profile_tmp, profile_csv);
+    ky_harmonic = ky_slabs / ky_harmonic;
+    if (!o.quiet)
+      std::fprintf(stderr,
+                   "gouge-permeability: profile in %d slabs -> %s: k_x / k_y within a slab "
+                   "%.2f to %.2f; the slabs' k_x mean %.4e and k_y harmonic mean %.4e m^2 "
+                   "(ratio %.2f, against %.2f for the layer)\n",
+                   slabs, profile_csv.c_str(), ratio_min, ratio_max, kx_mean, ky_harmonic,
+                   kx_mean / ky_harmonic, r.kx / r.ky);
   });
 }
