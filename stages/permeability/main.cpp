@@ -32,8 +32,9 @@ int main(int argc, char** argv) {
                  [&csv, &slabs](CLI::App& app) {
                    app.add_option("--out", csv, "CSV file (default: <in stem>-permeability.csv)");
                    app.add_option("--slabs", slabs,
-                                  "also the profile across the gap in N equal slabs, to "
-                                  "<CSV stem>-profile.csv (default 0: none)")
+                                  "also the profile across the gap in N equal slabs, each of "
+                                  "several particle diameters, to <CSV stem>-profile.csv "
+                                  "(default 0: none)")
                        ->check(CLI::Range(0, 1000));
                  }};
   return run_stage(argc, argv, spec, [&csv, &slabs](const StageOptions& o) {
@@ -112,13 +113,30 @@ int main(int argc, char** argv) {
       if (!out) throw UserError(profile_csv + ": write failed");
     }
     std::filesystem::rename(profile_tmp, profile_csv);
-    ky_harmonic = ky_slabs / ky_harmonic;
-    if (!o.quiet)
+    if (o.quiet) return;
+    double mean_diameter = 0;
+    for (double radius : scene.particles.radius)
+      mean_diameter += 2 * radius / static_cast<double>(scene.particles.size());
+    const double thickness = r.profile[0].y_high - r.profile[0].y_low;
+    if (thickness < 2 * mean_diameter)
       std::fprintf(stderr,
-                   "gouge-permeability: profile in %d slabs -> %s: k_x / k_y within a slab "
-                   "%.2f to %.2f; the slabs' k_x mean %.4e and k_y harmonic mean %.4e m^2 "
-                   "(ratio %.2f, against %.2f for the layer)\n",
-                   slabs, profile_csv.c_str(), ratio_min, ratio_max, kx_mean, ky_harmonic,
-                   kx_mean / ky_harmonic, r.kx / r.ky);
+                   "gouge-permeability: warning: slabs of %.3g m are under two mean diameters "
+                   "(%.3g m): a slab's flow and gradient are then those of single throats, "
+                   "not of a packing; use fewer slabs\n",
+                   thickness, mean_diameter);
+    if (ky_slabs < static_cast<int>(r.profile.size()))
+      std::fprintf(stderr,
+                   "gouge-permeability: warning: %d of %d slabs have too few free pore cells "
+                   "for a k_y (nan in %s); the means below leave them out\n",
+                   static_cast<int>(r.profile.size()) - ky_slabs,
+                   static_cast<int>(r.profile.size()), profile_csv.c_str());
+    if (ky_slabs == 0) return;
+    ky_harmonic = ky_slabs / ky_harmonic;
+    std::fprintf(stderr,
+                 "gouge-permeability: profile in %d slabs -> %s: k_x / k_y within a slab "
+                 "%.2f to %.2f; the slabs' k_x mean %.4e and k_y harmonic mean %.4e m^2 "
+                 "(ratio %.2f, against %.2f for the layer)\n",
+                 slabs, profile_csv.c_str(), ratio_min, ratio_max, kx_mean, ky_harmonic,
+                 kx_mean / ky_harmonic, r.kx / r.ky);
   });
 }
