@@ -88,7 +88,7 @@ PermeabilityResult measure_permeability(const PoreNetwork& net, int slabs) {
     // weighted by fluid volume (the imposed cells along the plates are left out).
     std::vector<std::array<double, 5>> sums(slabs, {0, 0, 0, 0, 0}); // w, wy, wp, wyy, wyp
     std::vector<std::size_t> free_cells(slabs, 0);
-    for (std::size_t c = 0; c < nc && slabs > 0; ++c) {
+    for (std::size_t c = 0; c < cell_slab.size(); ++c) { // cell_slab is empty without slabs
       if (solver.is_known(c)) continue;
       const double w = net.fluid_volume[c], y = net.centre[c].y();
       auto& s = sums[cell_slab[c]];

@@ -7,8 +7,10 @@
 // <CSV stem>-profile.csv.
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
+#include "dem/analysis_slice.hpp"
 #include "io/checkpoint.hpp"
 #include "io/stage_cli.hpp"
+#include "io/time_series.hpp"
 #include "pfv/permeability.hpp"
 #include "pfv/pore_network_builder.hpp"
 
@@ -16,7 +18,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 
 using namespace gouge;
 
@@ -70,60 +71,54 @@ int main(int argc, char** argv) {
                    "out/in - 1 = %.2e\n",
                    scene.particles.size(), r.cells, r.porosity, r.fluid_porosity, r.kx_core,
                    r.kz_core, r.outflow / r.inflow - 1);
-    const std::string tmp = csv + ".tmp";
-    {
-      std::ofstream out(tmp);
-      if (!out) throw UserError(csv + ": cannot write");
-      out << "k_x [m^2],k_y [m^2],k_z [m^2],k_x_core [m^2],k_z_core [m^2],porosity_gap [1],"
-             "porosity_fluid_cells [1],pore_cells [1],viscosity [Pa s]\n";
-      char line[400];
-      std::snprintf(line, sizeof line, "%.9e,%.9e,%.9e,%.9e,%.9e,%.6f,%.6f,%zu,%.6e\n", r.kx, r.ky,
-                    r.kz, r.kx_core, r.kz_core, r.porosity, r.fluid_porosity, r.cells,
-                    cfg.fluid.viscosity);
-      out << line;
-      if (!out) throw UserError(csv + ": write failed");
-    }
-    std::filesystem::rename(tmp, csv);
+    TimeSeries k({{"k_x", "m^2"},
+                  {"k_y", "m^2"},
+                  {"k_z", "m^2"},
+                  {"k_x_core", "m^2"},
+                  {"k_z_core", "m^2"},
+                  {"porosity_gap", "1"},
+                  {"porosity_fluid_cells", "1"},
+                  {"pore_cells", "1"},
+                  {"viscosity", "Pa s"}});
+    k.add_row({r.kx, r.ky, r.kz, r.kx_core, r.kz_core, r.porosity, r.fluid_porosity,
+               static_cast<double>(r.cells), cfg.fluid.viscosity});
+    k.write_csv(csv);
     if (slabs == 0) return;
 
     // The profile, and what the layering alone makes of it: slabs side by side for k_x
     // (arithmetic mean), in series for k_y (harmonic mean).
     double kx_mean = 0, ky_harmonic = 0, ratio_min = INFINITY, ratio_max = 0;
     int ky_slabs = 0;
-    const std::string profile_tmp = profile_csv + ".tmp";
-    {
-      std::ofstream out(profile_tmp);
-      if (!out) throw UserError(profile_csv + ": cannot write");
-      out << "slab [1],y_low [m],y_high [m],porosity_fluid_cells [1],pore_cells [1],k_x [m^2],"
-             "k_y [m^2],k_z [m^2]\n";
-      for (std::size_t b = 0; b < r.profile.size(); ++b) {
-        const pfv::PermeabilitySlab& s = r.profile[b];
-        char line[400];
-        std::snprintf(line, sizeof line, "%zu,%.9e,%.9e,%.6f,%zu,%.9e,%.9e,%.9e\n", b, s.y_low,
-                      s.y_high, s.porosity, s.cells, s.kx, s.ky, s.kz);
-        out << line;
-        kx_mean += s.kx / static_cast<double>(r.profile.size());
-        if (std::isfinite(s.ky)) {
-          ky_harmonic += 1 / s.ky;
-          ++ky_slabs;
-          ratio_min = std::min(ratio_min, s.kx / s.ky);
-          ratio_max = std::max(ratio_max, s.kx / s.ky);
-        }
+    TimeSeries profile({{"slab", "1"},
+                        {"y_low", "m"},
+                        {"y_high", "m"},
+                        {"porosity_fluid_cells", "1"},
+                        {"pore_cells", "1"},
+                        {"k_x", "m^2"},
+                        {"k_y", "m^2"},
+                        {"k_z", "m^2"}});
+    for (std::size_t b = 0; b < r.profile.size(); ++b) {
+      const pfv::PermeabilitySlab& s = r.profile[b];
+      profile.add_row({static_cast<double>(b), s.y_low, s.y_high, s.porosity,
+                       static_cast<double>(s.cells), s.kx, s.ky, s.kz});
+      kx_mean += s.kx / static_cast<double>(r.profile.size());
+      if (std::isfinite(s.ky)) {
+        ky_harmonic += 1 / s.ky;
+        ++ky_slabs;
+        ratio_min = std::min(ratio_min, s.kx / s.ky);
+        ratio_max = std::max(ratio_max, s.kx / s.ky);
       }
-      if (!out) throw UserError(profile_csv + ": write failed");
     }
-    std::filesystem::rename(profile_tmp, profile_csv);
+    profile.write_csv(profile_csv);
     if (o.quiet) return;
-    double mean_diameter = 0;
-    for (double radius : scene.particles.radius)
-      mean_diameter += 2 * radius / static_cast<double>(scene.particles.size());
+    const double diameter = mean_diameter(scene.particles);
     const double thickness = r.profile[0].y_high - r.profile[0].y_low;
-    if (thickness < 2 * mean_diameter)
+    if (thickness < 2 * diameter)
       std::fprintf(stderr,
                    "gouge-permeability: warning: slabs of %.3g m are under two mean diameters "
                    "(%.3g m): a slab's flow and gradient are then those of single throats, "
                    "not of a packing; use fewer slabs\n",
-                   thickness, mean_diameter);
+                   thickness, diameter);
     if (ky_slabs < static_cast<int>(r.profile.size()))
       std::fprintf(stderr,
                    "gouge-permeability: warning: %d of %d slabs have too few free pore cells "

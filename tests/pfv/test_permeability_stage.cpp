@@ -73,7 +73,7 @@ TEST(PermeabilityStage, PrintsAndWritesTheTensorDiagonal) {
 }
 
 // --slabs N writes the profile beside the CSV: a header and N rows, bottom to top, each
-// with the slab's bounds and the in-process profile's k_x (to the CSV's 10 digits).
+// with the slab's bounds and the in-process profile's k_x (the CSV has 17 digits).
 TEST(PermeabilityStage, SlabsWriteTheProfileBesideTheCsv) {
   const auto dir = gouge::testing::scratch_dir("permeability-profile");
   const Scene s = testing::random_packing({});
@@ -100,7 +100,7 @@ TEST(PermeabilityStage, SlabsWriteTheProfileBesideTheCsv) {
       v.push_back(std::stod(x));
     ASSERT_EQ(v.size(), 8u) << line;
     EXPECT_EQ(v[0], rows);
-    EXPECT_NEAR(v[1], expected.profile[rows].y_low, 1e-12); // m, 10 digits of ~1e-3 m
+    EXPECT_NEAR(v[1], expected.profile[rows].y_low, 1e-12); // m
     EXPECT_NEAR(v[5] / expected.profile[rows].kx, 1.0, 1e-8);
   }
   EXPECT_EQ(rows, 3);
