@@ -1,6 +1,7 @@
 #include "dem/observables.hpp"
 
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 #include "dem/linear_coulomb_contact.hpp"
 
 #include <cmath>
@@ -63,9 +64,13 @@ void check_finite(const Scene& s, double max_speed) {
   const auto& P = s.particles;
   // Called every step: a branch-free scan without square roots first (a NaN or inf fails
   // every comparison, so `!(x <= limit)` catches it), the message only when it fails.
+  // Both threads share the scan (an OR, the same answer in any order): on one thread it
+  // took 3.5% of a 12,000-sphere dry step, with the other thread waiting.
   const double max2 = max_speed * max_speed;
-  bool bad = false;
-  for (std::size_t p = 0; p < P.size(); ++p)
+  const auto n = static_cast<std::ptrdiff_t>(P.size());
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n >= min_parallel_items())
+  for (std::ptrdiff_t p = 0; p < n; ++p)
     bad |= !(P.velocity[p].squaredNorm() <= max2) |
            !(P.position[p].squaredNorm() + P.angular_velocity[p].squaredNorm() < INFINITY);
   if (bad)

@@ -79,7 +79,7 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
                           " (rerun with --resume)");
       }
       sim.step();
-      // Every step (O(N), a fraction of a percent of the step): an unstable run grows by
+      // Every step (O(N), shared by the threads, about 2% of a dry step): an unstable run grows by
       // orders of magnitude per step, and one step more would hand non-finite or absurd
       // positions to the neighbour search and the mesh.
       check_finite(scene, s.max_speed);
