@@ -50,7 +50,43 @@ struct Supernodes {
   const int* px;    ///< first value of each supernode in x, count + 1
   const int* s;     ///< row indices, the supernode's own columns first
   const T* x;       ///< values, one dense column-major block per supernode
+  /// Null: x is CHOLMOD's layout (an m x c column-major block per supernode, the upper
+  /// triangle of its diagonal block stored too). Otherwise x is packed (see
+  /// SupernodalSolve::setup_single) and supernode k starts at x + packed_start[k].
+  const std::int64_t* packed_start = nullptr;
 };
+
+/// Where supernode k's values are: column j of its diagonal block at diagonal(j)[j .. c),
+/// its rows below the diagonal block a (m - c) x c column-major block `below` of leading
+/// dimension `ld`. CHOLMOD's layout stores the diagonal block's upper triangle as well
+/// (a fifth of the values at the paper's size), which every sweep steps over column by
+/// column; the packed layout leaves it out, so that a sweep reads one contiguous stream.
+template <typename T>
+struct BlockView {
+  const T* diagonal_start;
+  int c, m;
+  bool packed;
+  const T* below;
+  int ld;
+  const T* diagonal(int j) const {
+    if (!packed) return diagonal_start + static_cast<std::ptrdiff_t>(j) * m;
+    // Column j holds rows j .. c - 1, after the c - q values of each column q < j.
+    const std::ptrdiff_t start =
+        static_cast<std::ptrdiff_t>(j) * c - static_cast<std::ptrdiff_t>(j) * (j - 1) / 2;
+    return diagonal_start + start - j;
+  }
+};
+
+template <typename T>
+BlockView<T> block_of(const Supernodes<T>& L, int k) {
+  const int c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
+  if (!L.packed_start) {
+    const T* block = L.x + L.px[k];
+    return {block, c, m, false, block + c, m};
+  }
+  const T* start = L.x + L.packed_start[k];
+  return {start, c, m, true, start + static_cast<std::ptrdiff_t>(c) * (c + 1) / 2, m - c};
+}
 
 void check_supernodal(const cholmod_factor& f) {
   if (!f.is_super || f.xtype != CHOLMOD_REAL || f.itype != CHOLMOD_INT)
@@ -71,13 +107,14 @@ Supernodes<T> supernodes_of(const cholmod_factor& f, const T* x) {
 /// column-by-column axpy would (the same bits), but the rows are read and written
 /// once per four columns and four column streams are in flight at once.
 template <typename T>
-void diagonal_forward(const T* block, int m, int c, T* y) {
+void diagonal_forward(const BlockView<T>& block, T* y) {
+  const int c = block.c;
   int j = 0;
   for (; j + 4 <= c; j += 4) {
-    const T* __restrict c0 = block + static_cast<std::ptrdiff_t>(j) * m;
-    const T* __restrict c1 = c0 + m;
-    const T* __restrict c2 = c1 + m;
-    const T* __restrict c3 = c2 + m;
+    const T* __restrict c0 = block.diagonal(j);
+    const T* __restrict c1 = block.diagonal(j + 1);
+    const T* __restrict c2 = block.diagonal(j + 2);
+    const T* __restrict c3 = block.diagonal(j + 3);
     const T y0 = y[j] / c0[j];
     y[j] = y0;
     y[j + 1] -= c0[j + 1] * y0;
@@ -97,7 +134,7 @@ void diagonal_forward(const T* block, int m, int c, T* y) {
       rest[i] = (((rest[i] - c0[i] * y0) - c1[i] * y1) - c2[i] * y2) - c3[i] * y3;
   }
   for (; j < c; ++j) {
-    const T* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m;
+    const T* __restrict col = block.diagonal(j);
     const T yj = y[j] / col[j];
     y[j] = yj;
     T* __restrict rest = y;
@@ -126,10 +163,10 @@ T dot(const T* __restrict a, const T* __restrict b, int n) {
 /// y = L^-T y for the diagonal block: column by column from the last, each a
 /// dot product with the entries already solved.
 template <typename T>
-void diagonal_backward(const T* block, int m, int c, T* y) {
-  for (int j = c - 1; j >= 0; --j) {
-    const T* col = block + static_cast<std::ptrdiff_t>(j) * m;
-    y[j] = (y[j] - dot(col + j + 1, y + j + 1, c - j - 1)) / col[j];
+void diagonal_backward(const BlockView<T>& block, T* y) {
+  for (int j = block.c - 1; j >= 0; --j) {
+    const T* col = block.diagonal(j);
+    y[j] = (y[j] - dot(col + j + 1, y + j + 1, block.c - j - 1)) / col[j];
   }
 }
 
@@ -140,28 +177,28 @@ void forward_supernode(const Supernodes<T>& L, int k, T* y, T* work, T* top_buff
                        const std::uint8_t* top_col) {
   const int k1 = L.super[k], c = L.super[k + 1] - k1;
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
-  const T* block = L.x + L.px[k];
+  const BlockView<T> block = block_of(L, k);
   const int* rows = L.s + L.pi[k];
-  diagonal_forward(block, m, c, y + k1);
+  diagonal_forward(block, y + k1);
   if (below == 0) return;
   if (static_cast<long>(below) * c >= kBlasMinValues) {
-    gemv("N", &below, &c, T(1), block + c, &m, y + k1, T(0), work);
+    gemv("N", &below, &c, T(1), block.below, &block.ld, y + k1, T(0), work);
   } else {
     // Column by column into each element, four columns per pass (as in diagonal_forward).
     std::fill(work, work + below, T(0));
     T* __restrict t = work;
     int j = 0;
     for (; j + 4 <= c; j += 4) {
-      const T* __restrict c0 = block + static_cast<std::ptrdiff_t>(j) * m + c;
-      const T* __restrict c1 = c0 + m;
-      const T* __restrict c2 = c1 + m;
-      const T* __restrict c3 = c2 + m;
+      const T* __restrict c0 = block.below + static_cast<std::ptrdiff_t>(j) * block.ld;
+      const T* __restrict c1 = c0 + block.ld;
+      const T* __restrict c2 = c1 + block.ld;
+      const T* __restrict c3 = c2 + block.ld;
       const T y0 = y[k1 + j], y1 = y[k1 + j + 1], y2 = y[k1 + j + 2], y3 = y[k1 + j + 3];
       for (int i = 0; i < below; ++i)
         t[i] = (((t[i] + c0[i] * y0) + c1[i] * y1) + c2[i] * y2) + c3[i] * y3;
     }
     for (; j < c; ++j) {
-      const T* __restrict col = block + static_cast<std::ptrdiff_t>(j) * m + c;
+      const T* __restrict col = block.below + static_cast<std::ptrdiff_t>(j) * block.ld;
       const T yj = y[k1 + j];
       for (int i = 0; i < below; ++i)
         t[i] += col[i] * yj;
@@ -181,19 +218,19 @@ template <typename T>
 void backward_supernode(const Supernodes<T>& L, int k, T* y, T* work) {
   const int k1 = L.super[k], c = L.super[k + 1] - k1;
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
-  const T* block = L.x + L.px[k];
+  const BlockView<T> block = block_of(L, k);
   const int* rows = L.s + L.pi[k];
   if (below > 0) {
     for (int i = 0; i < below; ++i)
       work[i] = y[rows[c + i]];
     if (static_cast<long>(below) * c >= kBlasMinValues) {
-      gemv("T", &below, &c, T(-1), block + c, &m, work, T(1), y + k1);
+      gemv("T", &below, &c, T(-1), block.below, &block.ld, work, T(1), y + k1);
     } else {
       for (int j = 0; j < c; ++j)
-        y[k1 + j] -= dot(block + static_cast<std::ptrdiff_t>(j) * m + c, work, below);
+        y[k1 + j] -= dot(block.below + static_cast<std::ptrdiff_t>(j) * block.ld, work, below);
     }
   }
-  diagonal_backward(block, m, c, y + k1);
+  diagonal_backward(block, y + k1);
 }
 
 } // namespace
@@ -210,10 +247,12 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
   std::vector<std::int32_t> parent(ns, -1);
   std::vector<double> work(ns), subtree(ns);
   std::size_t widest = 0;
+  double values_read = 0;
   for (int k = 0; k < ns; ++k) {
     const int c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
     if (m > c) parent[k] = column_owner[L.s[L.pi[k] + c]];
     work[k] = static_cast<double>(m) * c;
+    values_read += static_cast<double>(c) * (c + 1) / 2 + static_cast<double>(m - c) * c;
     widest = std::max<std::size_t>(widest, static_cast<std::size_t>(m - c));
   }
   subtree = work;
@@ -287,6 +326,7 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
       top_col_[q] = 1;
   }
   top_share_ = total > 0 ? top_values / total : 0.0;
+  values_read_ = values_read;
   widest_ = std::max<std::size_t>(widest, 1);
   double_.resize(n_, widest_);
   release_single();
@@ -294,6 +334,7 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
 
 void SupernodalSolve::release_single() {
   decltype(single_values_)().swap(single_values_);
+  std::vector<std::int64_t>().swap(packed_start_);
   single_ = Workspace<float>();
 }
 
@@ -307,19 +348,41 @@ void SupernodalSolve::Workspace<T>::resize(int n, std::size_t widest) {
 }
 
 void SupernodalSolve::setup_single(const cholmod_factor& factor) {
-  check_supernodal(factor);
-  const auto* x = static_cast<const double*>(factor.x);
-  single_values_.resize(factor.xsize);
-  const auto size = static_cast<std::int64_t>(factor.xsize);
-#pragma omp parallel for schedule(static) if (size >= min_parallel_items())
-  for (std::int64_t q = 0; q < size; ++q)
-    single_values_[q] = static_cast<float>(x[q]);
+  const auto L = supernodes_of(factor, static_cast<const double*>(factor.x));
+  // Packed: per supernode, the lower triangle of its diagonal block column by column
+  // (column j from row j), then its rows below as an (m - c) x c column-major block.
+  packed_start_.resize(static_cast<std::size_t>(L.count) + 1);
+  packed_start_[0] = 0;
+  for (int k = 0; k < L.count; ++k) {
+    const std::int64_t c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
+    packed_start_[k + 1] = packed_start_[k] + c * (c + 1) / 2 + (m - c) * c;
+  }
+  single_values_.resize(static_cast<std::size_t>(packed_start_[L.count]));
+  const Supernodes<float> packed{
+      L.count, L.super, L.pi, L.px, L.s, single_values_.data(), packed_start_.data()};
+#pragma omp parallel for schedule(dynamic, 64) if (n_ >= min_parallel_items())
+  for (int k = 0; k < L.count; ++k) {
+    const BlockView<double> from = block_of(L, k);
+    const BlockView<float> to = block_of(packed, k);
+    for (int j = 0; j < from.c; ++j) {
+      const double* a = from.diagonal(j);
+      float* b = const_cast<float*>(to.diagonal(j));
+      for (int i = j; i < from.c; ++i)
+        b[i] = static_cast<float>(a[i]);
+      const double* below = from.below + static_cast<std::ptrdiff_t>(j) * from.ld;
+      float* into = const_cast<float*>(to.below) + static_cast<std::ptrdiff_t>(j) * to.ld;
+      for (int i = 0; i < from.m - from.c; ++i)
+        into[i] = static_cast<float>(below[i]);
+    }
+  }
   single_.resize(n_, widest_);
 }
 
 template <typename T>
-void SupernodalSolve::sweep(const cholmod_factor& factor, const T* values, Workspace<T>& w) const {
-  const auto L = supernodes_of(factor, values);
+void SupernodalSolve::sweep(const cholmod_factor& factor, const T* values,
+                            const std::int64_t* packed_start, Workspace<T>& w) const {
+  auto L = supernodes_of(factor, values);
+  L.packed_start = packed_start;
   T* y = w.y.data();
   for (std::int32_t k : set_[2])
     for (int q = L.super[k]; q < L.super[k + 1]; ++q)
@@ -356,7 +419,7 @@ void SupernodalSolve::solve(const cholmod_factor& factor, const double* b, doubl
   double* y = double_.y.data();
   for (int k = 0; k < n_; ++k)
     y[k] = b[perm ? perm[k] : k];
-  sweep(factor, static_cast<const double*>(factor.x), double_);
+  sweep(factor, static_cast<const double*>(factor.x), nullptr, double_);
   for (int k = 0; k < n_; ++k)
     x[perm ? perm[k] : k] = y[k];
 }
@@ -373,12 +436,12 @@ void SupernodalSolve::solve_single_permuted(const cholmod_factor& factor, const 
 void SupernodalSolve::single(const cholmod_factor& factor, const double* b, double* x,
                              const int* perm) {
   check_setup(factor);
-  if (single_values_.size() != factor.xsize)
+  if (single_values_.empty() || packed_start_.size() != factor.nsuper + 1)
     throw NumericalError("pfv: single-precision solve used before its setup");
   float* y = single_.y.data();
   for (int k = 0; k < n_; ++k)
     y[k] = static_cast<float>(b[perm ? perm[k] : k]);
-  sweep(factor, single_values_.data(), single_);
+  sweep(factor, single_values_.data(), packed_start_.data(), single_);
   for (int k = 0; k < n_; ++k)
     x[perm ? perm[k] : k] = static_cast<double>(y[k]);
 }

@@ -32,7 +32,9 @@ public:
   void setup(const cholmod_factor_struct& factor);
   /// x = A^-1 b for the factor given to setup() (b and x of size n; may alias).
   void solve(const cholmod_factor_struct& factor, const double* b, double* x);
-  /// Keeps a single-precision copy of the factor's values (after setup()).
+  /// Keeps a single-precision copy of the factor's values (after setup()), without the
+  /// upper triangles of the diagonal blocks that CHOLMOD stores (a fifth of its values
+  /// at the paper's size): every sweep then reads one contiguous stream.
   void setup_single(const cholmod_factor_struct& factor);
   /// Frees the single-precision copy (before a new factorization: it would be
   /// stale, and the factorization's peak memory need not hold it too).
@@ -45,6 +47,9 @@ public:
   void solve_single_permuted(const cholmod_factor_struct& factor, const double* b, double* x);
   /// Share of the factor's values in the serial top part (diagnostic).
   double top_share() const { return top_share_; }
+  /// Values a sweep reads: the factor's less the upper triangles of its diagonal blocks,
+  /// the size of the packed single-precision copy (diagnostic).
+  double values_read() const { return values_read_; }
   /// Number of supernodes of the factor (diagnostic).
   std::size_t supernodes() const { return set_[0].size() + set_[1].size() + set_[2].size(); }
 
@@ -57,8 +62,10 @@ private:
     void resize(int n, std::size_t widest);
   };
   /// Forward and backward sweeps on w.y with the factor's structure and `values`.
+  /// packed_start: null for CHOLMOD's layout of `values`, else the packed layout's offsets.
   template <typename T>
-  void sweep(const cholmod_factor_struct& factor, const T* values, Workspace<T>& w) const;
+  void sweep(const cholmod_factor_struct& factor, const T* values, const std::int64_t* packed_start,
+             Workspace<T>& w) const;
   void check_setup(const cholmod_factor_struct& factor) const;
   /// The single-precision substitution; b and x in elimination order when perm is null.
   void single(const cholmod_factor_struct& factor, const double* b, double* x, const int* perm);
@@ -69,9 +76,13 @@ private:
   std::vector<std::uint8_t> top_col_; ///< per column: 1 if its supernode is in the top
   Workspace<double> double_;
   Workspace<float> single_;
-  /// The factor's values in single precision (tens of MB, made anew at each remesh).
+  /// The factor's values in single precision (tens of MB, made anew at each remesh),
+  /// packed: each supernode's diagonal block without its upper triangle, then its rows
+  /// below; supernode k starts at packed_start_[k].
   std::vector<float, LargeBlockAllocator<float>> single_values_;
+  std::vector<std::int64_t> packed_start_;
   double top_share_ = 0;
+  double values_read_ = 0;
 };
 
 } // namespace gouge::pfv

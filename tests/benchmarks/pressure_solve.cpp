@@ -58,11 +58,13 @@ int main(int argc, char** argv) {
   std::vector<double> b(n), x(n);
   for (double& v : b)
     v = rng.uniform(-1, 1);
-  const double values = f.factor_nonzeros();
-  std::printf("%zu unknowns, factor %.3g values (%.0f MB double, %.0f MB single) in %zu "
-              "supernodes, %.0f%% in the top separators (one thread); analysis %.3f s, "
-              "factorization %.3f s\n",
-              n, values, values * 8 / 1e6, values * 4 / 1e6, f.substitution().supernodes(),
+  // CHOLMOD stores each diagonal block's upper triangle too; the sweeps read the rest
+  // (and the single-precision copy holds only that).
+  const double values = f.factor_nonzeros(), read = f.substitution().values_read();
+  std::printf("%zu unknowns, factor %.3g values stored, %.3g read per sweep (%.0f MB double, "
+              "%.0f MB single) in %zu supernodes, %.0f%% in the top separators (one thread); "
+              "analysis %.3f s, factorization %.3f s\n",
+              n, values, read, read * 8 / 1e6, read * 4 / 1e6, f.substitution().supernodes(),
               100 * f.substitution().top_share(), analysis, factorization);
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
@@ -71,8 +73,8 @@ int main(int argc, char** argv) {
     // Each substitution reads the factor twice (forward and backward sweep).
     std::printf("threads %d: double %.3f ms (median %.3f, %.1f GB/s), single %.3f ms (median "
                 "%.3f, %.1f GB/s)\n",
-                threads, 1e3 * d.first, 1e3 * d.second, 2 * values * 8 / d.first / 1e9,
-                1e3 * s.first, 1e3 * s.second, 2 * values * 4 / s.first / 1e9);
+                threads, 1e3 * d.first, 1e3 * d.second, 2 * read * 8 / d.first / 1e9, 1e3 * s.first,
+                1e3 * s.second, 2 * read * 4 / s.first / 1e9);
   }
   // What the memory gives: a streaming read of 256 MB (Eigen's vectorized sum, one
   // half per thread), the rate the substitutions would reach if bandwidth bound them.
