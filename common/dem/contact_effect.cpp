@@ -83,18 +83,6 @@ void ContactEffect::rebuild(Scene& scene) {
     first_contact_[p + 1] += first_contact_[p];
     gather_offsets_[p + 1] += gather_offsets_[p];
   }
-  // Pass 1's chunks: kChunks ranges of particles with about equal candidate-pair counts
-  // (the last runs to n whatever its tail particles have); a batch may span two chunks.
-  constexpr std::int64_t kChunks = 64;
-  chunk_start_.assign(1, 0);
-  for (std::int64_t c = 1; c < kChunks; ++c) {
-    const std::int64_t target = static_cast<std::int64_t>(first_contact_[n]) * c / kChunks;
-    const auto start = static_cast<std::int32_t>(
-        std::lower_bound(first_contact_.begin(), first_contact_.begin() + n, target) -
-        first_contact_.begin());
-    if (start > chunk_start_.back()) chunk_start_.push_back(start);
-  }
-  chunk_start_.push_back(static_cast<std::int32_t>(n));
   // Per particle j its contacts (i, j) in list order.
   gather_contacts_.resize(gather_offsets_[n]);
   std::vector<std::int32_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
@@ -113,12 +101,11 @@ void ContactEffect::add_forces(Scene& scene) {
   const Vec3 inverse_size = scene.cell.inverse_size(), cell_size = scene.cell.size;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
 
-  // Pass 1, per thread over chunks of particles i and their own contacts (i, j > i) in list
-  // order: the law, the reaction on i summed in list order (reactions_), the action on j
+  // Pass 1, per thread over a fixed range of particles i and their own contacts (i, j > i)
+  // in list order: the law, the reaction on i summed in list order (reactions_), the action on j
   // stored for pass 2. The touching particle pairs go through the law in batches (see
   // ContactBatch); plate contacts, few, one at a time. Each particle's sums are formed in
-  // the same order whatever thread and chunk it falls in, so neither the thread count nor
-  // the schedule changes anything.
+  // the same order whatever the range it falls in, so the thread count changes nothing.
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
   bodies_.resize(P.size());
   reactions_.resize(P.size());
@@ -130,12 +117,17 @@ void ContactEffect::add_forces(Scene& scene) {
       bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
       reactions_[p] = Reaction{};
     }
-    // Chunks of about equal candidate-pair counts, cut at particle boundaries, handed out
-    // one at a time (dynamic): a chunk's cost depends on how many of its candidates touch,
-    // which varies across the layer (10% more touching pairs in the lower half of the
-    // sheared paper packing, whose particles are numbered by height), so two fixed halves
-    // left one thread waiting for the other.
-    const std::int32_t chunks = static_cast<std::int32_t>(chunk_start_.size()) - 1;
+    // Ranges of equal contact counts (the work), cut at particle boundaries; the last
+    // range runs to n whatever contacts its tail particles have.
+    const int threads = omp_get_num_threads();
+    const auto range_start = [&](int t) -> std::ptrdiff_t {
+      if (t == threads) return n;
+      const std::int64_t target = static_cast<std::int64_t>(first_contact_[n]) * t / threads;
+      return std::lower_bound(first_contact_.begin(), first_contact_.begin() + n, target) -
+             first_contact_.begin();
+    };
+    const std::ptrdiff_t i_begin = range_start(omp_get_thread_num());
+    const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1);
     ContactBatch batch;
     // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
     std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
@@ -171,84 +163,80 @@ void ContactEffect::add_forces(Scene& scene) {
       batch.size = order_size = plate_size = 0;
     };
 
-#pragma omp for schedule(dynamic, 1) nowait
-    for (std::int32_t chunk = 0; chunk < chunks; ++chunk) {
-      const std::int32_t k_end = first_contact_[chunk_start_[chunk + 1]];
-      for (std::int32_t k = first_contact_[chunk_start_[chunk]]; k < k_end; ++k) {
-        Contact& c = contacts[k];
-        const int i = c.i;
-        const BodyState& bi = bodies_[i];
-        const double ri = bi.radius;
-        const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
-        if (c.j >= 0) {
-          const int j = c.j;
-          const BodyState& bj = bodies_[j];
-          const double rj = bj.radius;
-          // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
-          // z separately and reloads them as a pair, a store-forwarding stall per pair.
-          double dx = bj.x - xi.x(), dz = bj.z - xi.z();
-          const double dy = bj.y - xi.y();
-          dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
-          dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
-          const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
-          const double reach = ri + rj;
-          const bool touch = dist2 < reach * reach;
-          // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
-          // `&` keeps the touching test itself out of it.
-          if (!touch & c.touching()) {
+    const std::int32_t k_end = first_contact_[i_end];
+    for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
+      Contact& c = contacts[k];
+      const int i = c.i;
+      const BodyState& bi = bodies_[i];
+      const double ri = bi.radius;
+      const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
+      if (c.j >= 0) {
+        const int j = c.j;
+        const BodyState& bj = bodies_[j];
+        const double rj = bj.radius;
+        // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
+        // z separately and reloads them as a pair, a store-forwarding stall per pair.
+        double dx = bj.x - xi.x(), dz = bj.z - xi.z();
+        const double dy = bj.y - xi.y();
+        dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
+        dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
+        const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
+        const double reach = ri + rj;
+        const bool touch = dist2 < reach * reach;
+        // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
+        // `&` keeps the touching test itself out of it.
+        if (!touch & c.touching()) {
+          c = Contact{c.i, c.j};
+          results_[k] = JSideResult{};
+        }
+        // Branch-free compaction: the pair fills the next lane whether it touches or not,
+        // and only a touching pair keeps it (about a third of the candidates do not touch,
+        // in no order a branch predictor could learn).
+        const int l = batch.size;
+        batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
+        batch.dist2[l] = dist2;
+        batch.reach[l] = reach;
+        batch.ri[l] = ri, batch.rj[l] = rj;
+        batch.kn[l] = normal_stiffness_[k];
+        const Vec3 dv = bj.velocity - vi, wj = bj.spin;
+        batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
+        batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+        batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+        batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
+        batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
+        batch.osz[l] = c.shear_force.z();
+        order_k[order_size] = k;
+        order_lane[order_size] = l;
+        batch.size += touch;
+        order_size += touch;
+      } else {
+        const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
+        const double face = scene.plates[plate].position.y();
+        const double gap = plate == kBottom ? xi.y() - face : face - xi.y();
+        if (gap >= ri) {
+          if (c.touching()) {
             c = Contact{c.i, c.j};
             results_[k] = JSideResult{};
           }
-          // Branch-free compaction: the pair fills the next lane whether it touches or not,
-          // and only a touching pair keeps it (about a third of the candidates do not touch,
-          // in no order a branch predictor could learn).
-          const int l = batch.size;
-          batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
-          batch.dist2[l] = dist2;
-          batch.reach[l] = reach;
-          batch.ri[l] = ri, batch.rj[l] = rj;
-          batch.kn[l] = normal_stiffness_[k];
-          const Vec3 dv = bj.velocity - vi, wj = bj.spin;
-          batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
-          batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
-          batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-          batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
-          batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
-          batch.osz[l] = c.shear_force.z();
-          order_k[order_size] = k;
-          order_lane[order_size] = l;
-          batch.size += touch;
-          order_size += touch;
-        } else {
-          const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
-          const double face = scene.plates[plate].position.y();
-          const double gap = plate == kBottom ? xi.y() - face : face - xi.y();
-          if (gap >= ri) {
-            if (c.touching()) {
-              c = Contact{c.i, c.j};
-              results_[k] = JSideResult{};
-            }
-            continue;
-          }
-          ContactKinematics kin;
-          kin.overlap = ri - gap;
-          kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
-          const double arm_i = ri - 0.5 * kin.overlap;
-          const double arm_j = 0;
-          kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
-          kin.spin_sum = wi;
-          const ContactResult res =
-              update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
-          JSideResult& r = results_[k];
-          r.force = res.force;
-          r.torque = -arm_j * res.moment_dir;
-          plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
-          order_k[order_size] = k;
-          order_lane[order_size++] = -1 - plate_size++;
+          continue;
         }
-        // Lanes and plate slots together never exceed the capacity.
-        if (order_size == ContactBatch::capacity) flush();
+        ContactKinematics kin;
+        kin.overlap = ri - gap;
+        kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
+        const double arm_i = ri - 0.5 * kin.overlap;
+        const double arm_j = 0;
+        kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
+        kin.spin_sum = wi;
+        const ContactResult res = update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
+        JSideResult& r = results_[k];
+        r.force = res.force;
+        r.torque = -arm_j * res.moment_dir;
+        plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
+        order_k[order_size] = k;
+        order_lane[order_size++] = -1 - plate_size++;
       }
+      // Lanes and plate slots together never exceed the capacity.
+      if (order_size == ContactBatch::capacity) flush();
     }
     flush();
   }

@@ -73,8 +73,6 @@ private:
   /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
-  /// Pass 1's chunks of particles: chunk c is chunk_start_[c] .. chunk_start_[c + 1].
-  std::vector<std::int32_t> chunk_start_;
   /// Per particle j, where its particle contacts (i, j) start in results_.
   std::vector<std::int32_t> gather_offsets_;
   std::vector<std::int32_t> plate_contacts_;
