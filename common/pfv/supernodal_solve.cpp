@@ -247,12 +247,14 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
   std::vector<std::int32_t> parent(ns, -1);
   std::vector<double> work(ns), subtree(ns);
   std::size_t widest = 0;
-  double values_read = 0;
+  // The packed layout's offsets (see setup_single): the values each supernode's sweeps read.
+  packed_start_.assign(static_cast<std::size_t>(ns) + 1, 0);
   for (int k = 0; k < ns; ++k) {
     const int c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
     if (m > c) parent[k] = column_owner[L.s[L.pi[k] + c]];
     work[k] = static_cast<double>(m) * c;
-    values_read += static_cast<double>(c) * (c + 1) / 2 + static_cast<double>(m - c) * c;
+    packed_start_[k + 1] = packed_start_[k] + static_cast<std::int64_t>(c) * (c + 1) / 2 +
+                           static_cast<std::int64_t>(m - c) * c;
     widest = std::max<std::size_t>(widest, static_cast<std::size_t>(m - c));
   }
   subtree = work;
@@ -326,7 +328,6 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
       top_col_[q] = 1;
   }
   top_share_ = total > 0 ? top_values / total : 0.0;
-  values_read_ = values_read;
   widest_ = std::max<std::size_t>(widest, 1);
   double_.resize(n_, widest_);
   release_single();
@@ -334,7 +335,6 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
 
 void SupernodalSolve::release_single() {
   decltype(single_values_)().swap(single_values_);
-  std::vector<std::int64_t>().swap(packed_start_);
   single_ = Workspace<float>();
 }
 
@@ -348,16 +348,12 @@ void SupernodalSolve::Workspace<T>::resize(int n, std::size_t widest) {
 }
 
 void SupernodalSolve::setup_single(const cholmod_factor& factor) {
+  check_setup(factor);
   const auto L = supernodes_of(factor, static_cast<const double*>(factor.x));
   // Packed: per supernode, the lower triangle of its diagonal block column by column
-  // (column j from row j), then its rows below as an (m - c) x c column-major block.
-  packed_start_.resize(static_cast<std::size_t>(L.count) + 1);
-  packed_start_[0] = 0;
-  for (int k = 0; k < L.count; ++k) {
-    const std::int64_t c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
-    packed_start_[k + 1] = packed_start_[k] + c * (c + 1) / 2 + (m - c) * c;
-  }
-  single_values_.resize(static_cast<std::size_t>(packed_start_[L.count]));
+  // (column j from row j), then its rows below as an (m - c) x c column-major block,
+  // at the offsets setup() made.
+  single_values_.resize(static_cast<std::size_t>(packed_start_.back()));
   const Supernodes<float> packed{
       L.count, L.super, L.pi, L.px, L.s, single_values_.data(), packed_start_.data()};
 #pragma omp parallel for schedule(dynamic, 64) if (n_ >= min_parallel_items())
@@ -436,7 +432,8 @@ void SupernodalSolve::solve_single_permuted(const cholmod_factor& factor, const 
 void SupernodalSolve::single(const cholmod_factor& factor, const double* b, double* x,
                              const int* perm) {
   check_setup(factor);
-  if (single_values_.empty() || packed_start_.size() != factor.nsuper + 1)
+  if (single_values_.empty() ||
+      static_cast<std::int64_t>(single_values_.size()) != packed_start_.back())
     throw NumericalError("pfv: single-precision solve used before its setup");
   float* y = single_.y.data();
   for (int k = 0; k < n_; ++k)

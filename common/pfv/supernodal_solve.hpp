@@ -49,7 +49,9 @@ public:
   double top_share() const { return top_share_; }
   /// Values a sweep reads: the factor's less the upper triangles of its diagonal blocks,
   /// the size of the packed single-precision copy (diagnostic).
-  double values_read() const { return values_read_; }
+  double values_read() const {
+    return packed_start_.empty() ? 0.0 : static_cast<double>(packed_start_.back());
+  }
   /// Number of supernodes of the factor (diagnostic).
   std::size_t supernodes() const { return set_[0].size() + set_[1].size() + set_[2].size(); }
 
@@ -78,11 +80,10 @@ private:
   Workspace<float> single_;
   /// The factor's values in single precision (tens of MB, made anew at each remesh),
   /// packed: each supernode's diagonal block without its upper triangle, then its rows
-  /// below; supernode k starts at packed_start_[k].
+  /// below; supernode k starts at packed_start_[k] (set by setup(), from the structure).
   std::vector<float, LargeBlockAllocator<float>> single_values_;
   std::vector<std::int64_t> packed_start_;
   double top_share_ = 0;
-  double values_read_ = 0;
 };
 
 } // namespace gouge::pfv
