@@ -92,7 +92,9 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
     if (!factor_) {
       factor_ = cholmod_analyze(m, common_);
       if (factor_) metis_flops_per_unknown_ = common_->fl / a.n;
+      ++metis_orderings_;
     }
+    ++analyses_;
     if (analysis_seconds) *analysis_seconds += seconds_since(t0);
     if (!factor_) {
       cholmod_free_sparse(&m, common_);

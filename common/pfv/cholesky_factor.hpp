@@ -69,6 +69,11 @@ public:
   double metis_flops_per_unknown() const { return metis_flops_per_unknown_; }
   void set_metis_flops_per_unknown(double f) { metis_flops_per_unknown_ = f; }
 
+  /// Symbolic analyses so far, and how many of them METIS ordered (the others
+  /// took the given ordering).
+  std::int64_t analyses() const { return analyses_; }
+  std::int64_t metis_orderings() const { return metis_orderings_; }
+
   bool ready() const { return factor_ != nullptr && factored_; }
   int size() const { return n_; }
   /// Non-zeros of the factor L.
@@ -85,7 +90,8 @@ private:
   bool keep_single_ = false;
   std::vector<int> pattern_start_, pattern_row_; ///< pattern of the analysed matrix
   double metis_flops_per_unknown_ = 0;           ///< of the last METIS analysis
-  SupernodalSolve substitution_;                 ///< the solves, on two cores
+  std::int64_t analyses_ = 0, metis_orderings_ = 0;
+  SupernodalSolve substitution_; ///< the solves, on two cores
 };
 
 } // namespace gouge::pfv

@@ -1,5 +1,6 @@
 #include "pfv/pfv_effect.hpp"
 #include "pfv/cell_volume_batch.hpp"
+#include "pfv/elimination_order_carry.hpp"
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
@@ -139,8 +140,8 @@ void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_
 }
 
 /// Remeshes between two METIS orderings; in between the previous mesh's order
-/// is carried over (cells that survive keep their rank), which keeps the fill
-/// within a few percent and saves the ordering's cost (most of the analysis).
+/// is carried over (carry_elimination_order), which keeps the fill within a few
+/// percent and saves the ordering's cost (most of the analysis).
 constexpr std::int64_t kOrderingRefresh = 10;
 
 /// Fluid steps in a row at which a failed remesh is put off before it is an error.
@@ -175,6 +176,7 @@ PfvEffect::PfvEffect(const FluidParams& params, const Scene& scene)
     network_ = build_pore_network(reference_frame(scene), network_options(params_), &times);
     timings_.triangulation = times.triangulation;
     timings_.geometry = times.geometry;
+    timings_.remesh_seconds = times.triangulation + times.geometry;
     timings_.remeshes = 1;
     pressure_.assign(network_.cell_count(), 0.0);
   }
@@ -274,35 +276,12 @@ void PfvEffect::carry_pressure(const PoreNetwork& old_net, const std::vector<dou
 }
 
 void PfvEffect::carry_order(const PoreNetwork& old_net) {
-  const std::size_t nc = network_.cell_count();
-  std::vector<double> order(nc, std::numeric_limits<double>::quiet_NaN());
   if (order_.size() == old_net.cell_count() && ++ordering_age_ < kOrderingRefresh) {
-    std::unordered_map<CellKey, double, CellKeyHash> kept;
-    kept.reserve(old_net.cell_count());
-    for (std::size_t c = 0; c < old_net.cell_count(); ++c)
-      if (std::isfinite(order_[c]))
-        kept.emplace(periodic_cell_key(old_net.topology.cells[c]), order_[c]);
-    for (std::size_t c = 0; c < nc; ++c) {
-      const auto it = kept.find(periodic_cell_key(network_.topology.cells[c]));
-      if (it != kept.end()) order[c] = it->second;
-    }
-    // New cells go next to a ranked neighbour, a few throats deep at most.
-    for (int pass = 0; pass < 4; ++pass) {
-      std::vector<double> next = order;
-      for (std::size_t c = 0; c < nc; ++c) {
-        if (std::isfinite(order[c])) continue;
-        for (std::int32_t e : network_.cell_throat[c]) {
-          const auto& cells = network_.throat_cells[e / 2];
-          const double r = order[cells[1 - (e & 1)]];
-          if (std::isfinite(r) && !(next[c] <= r + 0.5)) next[c] = r + 0.5;
-        }
-      }
-      order.swap(next);
-    }
+    order_ = carry_elimination_order(old_net, order_, network_);
   } else {
     ordering_age_ = 0;
+    order_.assign(network_.cell_count(), std::numeric_limits<double>::quiet_NaN());
   }
-  order_ = std::move(order);
 }
 
 bool PfvEffect::remesh(const Scene& scene) {
@@ -323,6 +302,7 @@ bool PfvEffect::remesh(const Scene& scene) {
   network_ = std::move(built);
   timings_.triangulation = times.triangulation;
   timings_.geometry = times.geometry;
+  timings_.remesh_seconds += times.triangulation + times.geometry;
   timings_.assembly = timings_.analysis = timings_.factorization = 0;
   ++timings_.remeshes;
   carry_pressure(old, pressure_);
@@ -399,8 +379,16 @@ void PfvEffect::before_forces(Scene& scene) {
     for (std::size_t c = 0; c < storage.size(); ++c)
       storage[c] = network_.fluid_volume[c] / (bulk_modulus_ * dt);
     try {
-      solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &timings_.assembly,
-                      &timings_.analysis, &timings_.factorization, order_);
+      double assembly = 0, analysis = 0, factorization = 0;
+      const std::int64_t analyses = solver_.analyses(), metis = solver_.metis_orderings();
+      solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &assembly, &analysis,
+                      &factorization, order_);
+      timings_.assembly += assembly;
+      timings_.analysis += analysis;
+      timings_.factorization += factorization;
+      timings_.remesh_seconds += assembly + analysis + factorization;
+      timings_.analyses += solver_.analyses() - analyses;
+      timings_.metis_orderings += solver_.metis_orderings() - metis;
     } catch (const NumericalError& e) {
       throw NumericalError("step " + std::to_string(step) + ": " + e.what());
     }

@@ -43,6 +43,11 @@ struct PfvTimings {
   double solve = 0;         ///< accumulated over fluid steps
   double forces = 0;        ///< accumulated over fluid steps and steps
   std::int64_t remeshes = 0;
+  /// Every remesh's and refactorization's seconds (triangulation, geometry, assembly,
+  /// analysis, factorization); the fields above hold the latest remesh's.
+  double remesh_seconds = 0;
+  std::int64_t analyses = 0;             ///< symbolic analyses (one per new mesh)
+  std::int64_t metis_orderings = 0;      ///< of which METIS ordered (the others carried the order)
   std::int64_t deformation_remeshes = 0; ///< of which triggered by the deformation tolerance
   std::int64_t remesh_retries = 0;       ///< remeshes put off by a step (see PfvEffect::remesh)
   std::int64_t fluid_steps = 0;

@@ -8,6 +8,7 @@
 //   pore_geometry.*             volumes, power centres, throat areas, conductances
 //   pore_network_builder.*      topology + geometry -> PoreNetwork
 //   cholesky_factor.*           CHOLMOD supernodal Cholesky of an SPD matrix
+//   elimination_order_carry.*   the factor's ordering carried from one mesh to the next
 //   supernodal_solve.*          its forward/backward substitution, two subtrees side by side
 //   pressure_solver.*           SI eq. 8 (backward Euler), Dirichlet cells, macroscopic gradient
 //   fluid_forces.*              SI eq. 9: pressure and viscous drag per sphere, plate forces

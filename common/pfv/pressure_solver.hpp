@@ -83,6 +83,9 @@ public:
   /// The factor's ordering reference (see CholeskyFactor), part of the restart state.
   double metis_flops_per_unknown() const { return factor_.metis_flops_per_unknown(); }
   void set_metis_flops_per_unknown(double f) { factor_.set_metis_flops_per_unknown(f); }
+  /// Symbolic analyses of this solver, and those METIS ordered (see CholeskyFactor).
+  std::int64_t analyses() const { return factor_.analyses(); }
+  std::int64_t metis_orderings() const { return factor_.metis_orderings(); }
 
 private:
   double known_value(const PoreNetwork& net, std::size_t cell, const PressureBoundary& bc) const;

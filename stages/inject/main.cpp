@@ -265,19 +265,21 @@ int main(int argc, char** argv) {
                    applied(scene));
     const auto& ft = fluid->timings();
     if (!o.quiet)
-      std::fprintf(stderr,
-                   "[inject] %s after %lld steps: critical pressure %.4g Pa, slip %.3g m; %.1f "
-                   "us/step; fluid: %lld remeshes (%lld by deformation, %lld put off a step; last "
-                   "%.3f s), %lld solves "
-                   "(%.3f s; %s), forces "
-                   "%.3f s -> %s\n",
-                   st.fired() != 0 ? "rupture" : "stopped", static_cast<long long>(steps),
-                   st.fired() != 0 ? st.critical_pressure() : NAN,
-                   scene.plates[kTop].position.x() - st.start_slip(),
-                   steps ? 1e6 * wall / steps : 0.0, static_cast<long long>(ft.remeshes),
-                   static_cast<long long>(ft.deformation_remeshes),
-                   static_cast<long long>(ft.remesh_retries), ft.remesh_total(),
-                   static_cast<long long>(ft.fluid_steps), ft.solve,
-                   pfv::solve_precision_summary(cfg.fluid, ft).c_str(), ft.forces, o.out.c_str());
+      std::fprintf(
+          stderr,
+          "[inject] %s after %lld steps: critical pressure %.4g Pa, slip %.3g m; %.1f "
+          "us/step; fluid: %lld remeshes (%lld by deformation, %lld put off a step; "
+          "%lld of %lld analyses ordered by METIS, the rest carried the order; %.1f s in "
+          "all, last %.3f s), %lld solves "
+          "(%.3f s; %s), forces "
+          "%.3f s -> %s\n",
+          st.fired() != 0 ? "rupture" : "stopped", static_cast<long long>(steps),
+          st.fired() != 0 ? st.critical_pressure() : NAN,
+          scene.plates[kTop].position.x() - st.start_slip(), steps ? 1e6 * wall / steps : 0.0,
+          static_cast<long long>(ft.remeshes), static_cast<long long>(ft.deformation_remeshes),
+          static_cast<long long>(ft.remesh_retries), static_cast<long long>(ft.metis_orderings),
+          static_cast<long long>(ft.analyses), ft.remesh_seconds, ft.remesh_total(),
+          static_cast<long long>(ft.fluid_steps), ft.solve,
+          pfv::solve_precision_summary(cfg.fluid, ft).c_str(), ft.forces, o.out.c_str());
   });
 }
