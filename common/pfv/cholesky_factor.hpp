@@ -27,9 +27,13 @@ struct LowerCsc {
 class CholeskyFactor {
 public:
   /// A carried-over ordering is kept while its factorization costs at most this
-  /// much more than METIS's: during fast slip the mesh changes so much between
-  /// remeshes that the carried order's fill can grow tenfold.
-  static constexpr double kGivenOrderingMaxFlops = 1.3;
+  /// much more than METIS's last one did (per unknown). Its fill grows with each
+  /// carry during fast slip (paper packing, a remesh every ~200 steps: flops 1.04,
+  /// 1.11, 1.20 times METIS's after one, two, three carries; the factor's values
+  /// about 60% of that excess). Each carry saves a METIS ordering (~0.5 s there),
+  /// each percent more values costs a percent more per solve (~8 ms, every step):
+  /// 1.15, about 9% more values, is where the two meet for a remesh every ~600 steps.
+  static constexpr double kGivenOrderingMaxFlops = 1.15;
 
   CholeskyFactor();
   ~CholeskyFactor();

@@ -18,8 +18,56 @@ std::size_t cell_across(const PoreNetwork& net, std::size_t c, int f) {
   return static_cast<std::size_t>(net.throat_cells[e / 2][1 - (e & 1)]);
 }
 
-/// The passes that place cells with no ranked neighbour next to a placed one.
-constexpr int kPlacementPasses = 4;
+/// Sweeps over the new cells that settle their anchors (a few suffice; a cell still
+/// unsettled after them only costs fill, which the factor's flops guard catches).
+constexpr int kPlacementSweeps = 64;
+
+/// An anchor above every root of the tree (after every old cell).
+constexpr std::int64_t kAboveAll = -2;
+
+/// Ancestor tests and common ancestors in an elimination tree (parent above child).
+/// In a postorder (CHOLMOD's orders are) node k's subtree is the range [low_k, k],
+/// so a test is two comparisons; otherwise it climbs the parents.
+class TreeAncestry {
+public:
+  explicit TreeAncestry(const std::vector<std::int64_t>& parent) : parent_(parent) {
+    const auto n = static_cast<std::int64_t>(parent.size());
+    low_.resize(n);
+    std::vector<std::int64_t> size(n, 1);
+    for (std::int64_t k = 0; k < n; ++k)
+      low_[k] = k;
+    for (std::int64_t k = 0; k < n; ++k)
+      if (parent[k] >= 0) {
+        size[parent[k]] += size[k];
+        low_[parent[k]] = std::min(low_[parent[k]], low_[k]);
+      }
+    postorder_ = true;
+    for (std::int64_t k = 0; k < n && postorder_; ++k)
+      postorder_ = low_[k] == k - size[k] + 1;
+  }
+  /// Whether a is b or one of b's ancestors (kAboveAll is above everything).
+  bool above(std::int64_t a, std::int64_t b) const {
+    if (a == kAboveAll) return true;
+    if (b == kAboveAll) return false;
+    if (postorder_) return low_[a] <= b && b <= a;
+    while (b >= 0 && b < a)
+      b = parent_[b];
+    return b == a;
+  }
+  bool on_one_path(std::int64_t a, std::int64_t b) const { return above(a, b) || above(b, a); }
+  /// The lowest common ancestor, or kAboveAll when a and b are in different trees.
+  std::int64_t common(std::int64_t a, std::int64_t b) const {
+    if (a > b) std::swap(a, b);
+    while (a >= 0 && !above(a, b))
+      a = parent_[a];
+    return a >= 0 ? a : kAboveAll;
+  }
+
+private:
+  const std::vector<std::int64_t>& parent_;
+  std::vector<std::int64_t> low_;
+  bool postorder_ = false;
+};
 
 } // namespace
 
@@ -75,48 +123,43 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
     position[c] = it->second;
     rank[c] = static_cast<double>(it->second);
   }
-  // A new cell goes just before the lowest common ancestor of its kept
-  // neighbours (parents rank above their children, so the lower of two nodes
-  // climbs until they meet).
-  std::vector<double> placed = rank; // ranks are old tree positions from here on
+  // Each new cell is anchored at a node of the old tree and goes just before it: at first
+  // the lowest common ancestor of its kept neighbours. Two adjacent new cells must then
+  // lie on one root path (else their edge joins two subtrees): while some pair does not,
+  // both move up to their common ancestor. Anchors only climb, so this ends.
+  const auto n = static_cast<std::int64_t>(tree.cell_at.size());
+  const TreeAncestry ancestry(tree.parent);
+  constexpr std::int64_t kNone = -1; // no anchor yet
+  std::vector<std::int64_t> anchor(nc, kNone);
+  std::vector<std::size_t> fresh; // the new cells
   for (std::size_t c = 0; c < nc; ++c) {
     if (position[c] >= 0) continue;
-    std::int64_t lca = -1;
+    fresh.push_back(c);
     for (int f = 0; f < 4; ++f) {
-      std::int64_t k = position[cell_across(net, c, f)];
-      if (k < 0) continue;
-      if (lca < 0) {
-        lca = k;
-        continue;
-      }
-      while (k != lca && k >= 0 && lca >= 0) {
-        if (k < lca)
-          k = tree.parent[k];
-        else
-          lca = tree.parent[lca];
-      }
-      if (k < 0 || lca < 0) { // different trees: after both roots
-        lca = -2;
-        break;
-      }
+      const std::int64_t k = position[cell_across(net, c, f)];
+      if (k >= 0) anchor[c] = anchor[c] == kNone ? k : ancestry.common(anchor[c], k);
     }
-    if (lca >= 0)
-      placed[c] = static_cast<double>(lca) - 0.5;
-    else if (lca == -2)
-      placed[c] = static_cast<double>(tree.cell_at.size());
   }
-  // The rest go after their highest placed neighbour.
-  for (int pass = 0; pass < kPlacementPasses; ++pass) {
-    std::vector<double> next = placed;
-    for (std::size_t c = 0; c < nc; ++c) {
-      if (std::isfinite(placed[c])) continue;
+  for (int sweep = 0; sweep < kPlacementSweeps; ++sweep) {
+    bool moved = false;
+    for (std::size_t c : fresh)
       for (int f = 0; f < 4; ++f) {
-        const double r = placed[cell_across(net, c, f)];
-        if (std::isfinite(r) && !(next[c] >= r + 0.25)) next[c] = r + 0.25;
+        const std::size_t d = cell_across(net, c, f);
+        if (position[d] >= 0 || d == c || anchor[d] == kNone) continue;
+        if (anchor[c] == kNone) {
+          anchor[c] = anchor[d];
+          moved = true;
+        } else if (!ancestry.on_one_path(anchor[c], anchor[d])) {
+          anchor[c] = anchor[d] = ancestry.common(anchor[c], anchor[d]);
+          moved = true;
+        }
       }
-    }
-    placed.swap(next);
+    if (!moved) break;
   }
+  std::vector<double> placed = rank; // ranks are old tree positions from here on
+  for (std::size_t c : fresh)
+    placed[c] = anchor[c] >= 0 ? static_cast<double>(anchor[c]) - 0.5 : static_cast<double>(n);
+  // (kNone left: a cluster of new cells with no kept cell around, after every old cell too.)
   return placed;
 }
 

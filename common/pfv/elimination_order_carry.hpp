@@ -15,12 +15,13 @@ namespace gouge::pfv {
 ///
 /// A cell of both meshes (same periodic vertex set) keeps its rank. A new cell is
 /// placed just before the lowest common ancestor, in the old order's elimination
-/// tree, of its ranked neighbours: after every one of them, inside the separator
-/// that already divides them. Placing it next to one neighbour instead (before
-/// another neighbour's separator) joins two subtrees of the nested dissection and
-/// made the factor's flops 1.4 times METIS's after a 48-step flip of 26 of 72,311
-/// cells. Cells with no ranked neighbour take their new neighbours' placement, a
-/// few throats deep at most.
+/// tree, of its kept neighbours: after every one of them, inside the separator that
+/// already divides them. Adjacent new cells not on one root path of the tree are
+/// lifted to their common ancestor until every pair is. Placing a new cell next to
+/// one neighbour instead (before another neighbour's separator) joins two subtrees of
+/// the nested dissection: it made the factor's flops 1.4 times METIS's after a
+/// 48-step flip of 26 of 72,311 cells on the paper packing. A cell with no kept cell
+/// in its cluster goes after every old cell.
 std::vector<double> carry_elimination_order(const PoreNetwork& old_network,
                                             std::span<const double> old_rank,
                                             const PoreNetwork& new_network);

@@ -4,6 +4,7 @@
 // fresh METIS ordering's.
 #include "packings.hpp"
 #include "pfv/elimination_order_carry.hpp"
+#include "pfv/periodic_triangulation.hpp"
 #include "pfv/pore_network_builder.hpp"
 #include "pfv/pressure_solver.hpp"
 
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <unordered_set>
 
 namespace gouge::pfv {
 namespace {
@@ -93,12 +95,10 @@ TEST(EliminationOrderCarry, TreeParentsRankAboveChildrenAndReachNeighbours) {
     }
 }
 
-// After a local rearrangement (1% of the spheres moved by a fifth of a radius, which
-// flips some tetrahedra) the carried order's factor stays within 5% of a fresh METIS
-// ordering's on the new mesh. Placing each new cell next to its lowest-ranked
-// neighbour instead (the rule before) joined subtrees of the nested dissection: 1.4
-// times METIS's flops on the paper packing after 26 flipped cells of 72,311.
-TEST(EliminationOrderCarry, RearrangedMeshKeepsTheFill) {
+/// Moves every `stride`-th sphere by `fraction` of its radius (random directions),
+/// rebuilds the mesh, and returns the carried order's factor non-zeros over a fresh
+/// METIS ordering's on the new mesh; `new_cells` receives how many cells are new.
+double rearranged_fill_ratio(std::size_t stride, double fraction, std::size_t* new_cells) {
   Scene s = packing();
   const PoreNetwork old_net = build_pore_network(mesh_frame_of(s), {});
   std::vector<double> rank;
@@ -106,20 +106,49 @@ TEST(EliminationOrderCarry, RearrangedMeshKeepsTheFill) {
   rank = finite_ranks(rank);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1, 1);
-  for (std::size_t p = 0; p < s.particles.size(); p += 100)
-    s.particles.position[p] += 0.2 * s.particles.radius[p] * Vec3(u(rng), u(rng), u(rng));
+  for (std::size_t p = 0; p < s.particles.size(); p += stride)
+    s.particles.position[p] += fraction * s.particles.radius[p] * Vec3(u(rng), u(rng), u(rng));
   const PoreNetwork net = build_pore_network(mesh_frame_of(s), {});
   const std::vector<double> carried = carry_elimination_order(old_net, rank, net);
-  std::size_t placed = 0;
-  for (double r : carried)
-    placed += std::isfinite(r);
+  std::unordered_set<CellKey, CellKeyHash> old_keys;
+  for (const auto& cell : old_net.topology.cells)
+    old_keys.insert(periodic_cell_key(cell));
+  *new_cells = 0;
+  for (std::size_t c = 0; c < net.cell_count(); ++c) {
+    EXPECT_TRUE(std::isfinite(carried[c])) << "cell " << c << " not placed";
+    *new_cells += old_keys.count(periodic_cell_key(net.topology.cells[c])) == 0;
+  }
   const double metis = factor_size(net, {});
   const double given = factor_size(net, carried);
-  std::printf("cells %zu (old %zu), carried ranks %zu; factor non-zeros: carried %.4g, METIS %.4g "
-              "(ratio %.3f)\n",
-              net.cell_count(), old_net.cell_count(), placed, given, metis, given / metis);
-  EXPECT_EQ(placed, net.cell_count()) << "every cell placed";
-  EXPECT_LT(given / metis, 1.05);
+  std::printf("%zu of %zu cells new; factor non-zeros: carried %.4g, METIS %.4g (ratio %.3f)\n",
+              *new_cells, net.cell_count(), given, metis, given / metis);
+  return given / metis;
+}
+
+// After a local rearrangement (1% of the spheres moved by a fifth of a radius, which
+// flips isolated tetrahedra) the carried order's factor stays within 5% of a fresh
+// METIS ordering's. Placing each new cell next to its lowest-ranked neighbour instead
+// (the rule before) joined subtrees of the nested dissection: 1.22 times here, and 1.4
+// times METIS's flops on the paper packing after 26 flipped cells of 72,311.
+TEST(EliminationOrderCarry, RearrangedMeshKeepsTheFill) {
+  std::size_t fresh = 0;
+  const double ratio = rearranged_fill_ratio(100, 0.2, &fresh);
+  EXPECT_GT(fresh, 0u) << "the moves must change the mesh";
+  EXPECT_LT(ratio, 1.05);
+}
+
+// A stronger one (every tenth sphere moved by half a radius: 9% of the cells new, in
+// clusters of adjacent new cells, as fast slip makes between remeshes): each cluster
+// must end up on one root path of the old tree. Anchoring each new cell at its own kept
+// neighbours' common ancestor only gave 1.81 times METIS's non-zeros here (and 1.1–2.4
+// times its flops on the paper packing in fast slip); lifting adjacent new cells to a
+// common ancestor gives 1.14. So many new cells enlarge the separators they join,
+// which is what the flops guard in CholeskyFactor (METIS again past 1.15) is for.
+TEST(EliminationOrderCarry, ClustersOfNewCellsKeepTheFill) {
+  std::size_t fresh = 0;
+  const double ratio = rearranged_fill_ratio(10, 0.5, &fresh);
+  EXPECT_GT(fresh, 500u) << "the moves must make clusters of new cells";
+  EXPECT_LT(ratio, 1.25);
 }
 
 } // namespace
