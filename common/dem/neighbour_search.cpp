@@ -2,6 +2,7 @@
 #include "core/parallel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <omp.h>
 
@@ -9,30 +10,52 @@ namespace gouge {
 
 bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   if (!built_ || reference_positions_.size() != scene.particles.size()) return true;
-  const double limit2 = 0.25 * params_.skin * params_.skin;
+  // A pair left out had a gap of at least the skin at the build, so it can touch only
+  // once its two bodies have moved the skin between them: rebuild when the two largest
+  // displacements (particles and plates) add up to it. Not when one body has moved half
+  // of it: an undamped rattler ringing in its cage (paper shear, strain 0.06: one of
+  // the smallest spheres at 10-20 m/s, 3 um peak to peak) then forced a rebuild every
+  // ~11 steps, 42% of the step, while nothing near it moved.
   const auto& pos = scene.particles.position;
-  const std::size_t n = pos.size();
+  const auto n = static_cast<std::ptrdiff_t>(pos.size());
   const Vec3 inverse = scene.cell.inverse_size(), size = scene.cell.size;
-  int exceeded = 0;
+  const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
+  std::vector<std::array<double, 2>> largest(team, {0.0, 0.0}); // squared, per thread
   // Cell::shortest and squaredNorm component by component (the same operations): through
   // Vec3 temporaries GCC stores x and z apart and reloads them as a pair, a
   // store-forwarding stall per particle in a loop that runs every step.
-#pragma omp parallel for schedule(static)                                                          \
-    reduction(|                                                                                    \
-              : exceeded) if (std::ptrdiff_t(n) >= min_parallel_items())
-  for (std::size_t p = 0; p < n; ++p) {
-    const Vec3 &a = pos[p], &b = reference_positions_[p];
-    double dx = a.x() - b.x(), dz = a.z() - b.z();
-    const double dy = a.y() - b.y();
-    dx -= size.x() * std::nearbyint(dx * inverse.x());
-    dz -= size.z() * std::nearbyint(dz * inverse.z());
-    if ((dx * dx + dy * dy) + dz * dz > limit2) exceeded = 1;
+#pragma omp parallel num_threads(team)
+  {
+    double first = 0, second = 0;
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t p = 0; p < n; ++p) {
+      const Vec3 &a = pos[p], &b = reference_positions_[p];
+      double dx = a.x() - b.x(), dz = a.z() - b.z();
+      const double dy = a.y() - b.y();
+      dx -= size.x() * std::nearbyint(dx * inverse.x());
+      dz -= size.z() * std::nearbyint(dz * inverse.z());
+      const double d2 = (dx * dx + dy * dy) + dz * dz;
+      if (d2 > second) {
+        second = std::min(d2, first);
+        first = std::max(d2, first);
+      }
+    }
+    largest[omp_get_thread_num()] = {first, second};
   }
-  if (exceeded) return true;
+  double first = 0, second = 0;
+  auto take = [&](double d) {
+    if (d > second) {
+      second = std::min(d, first);
+      first = std::max(d, first);
+    }
+  };
+  for (const auto& l : largest) {
+    take(std::sqrt(l[0]));
+    take(std::sqrt(l[1]));
+  }
   for (int k = 0; k < 2; ++k)
-    if (std::abs(scene.plates[k].position.y() - reference_plate_y_[k]) > 0.5 * params_.skin)
-      return true;
-  return false;
+    take(std::abs(scene.plates[k].position.y() - reference_plate_y_[k]));
+  return first + second >= params_.skin;
 }
 
 void NeighbourSearch::build(const Scene& scene,

@@ -1,7 +1,7 @@
 // Verlet neighbour list with a cell-list build, periodic in x and z. A pair is a
-// candidate when its gap is below the skin; the list is rebuilt only when some
-// particle (or a plate) has moved more than half the skin since the last build,
-// so no contact can appear unseen in between.
+// candidate when its gap is below the skin; the list is rebuilt only when the two
+// largest displacements since the last build (particles or plates) add up to the
+// skin, so no contact can appear unseen in between.
 #pragma once
 
 #include "core/scene.hpp"
