@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <unordered_map>
 
 namespace gouge::pfv {
@@ -115,11 +114,22 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
   for (std::size_t k = 0; k < tree.cell_at.size(); ++k)
     kept.emplace(periodic_cell_key(old_net.topology.cells[tree.cell_at[k]]),
                  static_cast<std::int64_t>(k));
+  // Cells of the old mesh without a rank were known (imposed pressure): outside the
+  // matrix, so their adjacency creates no fill.
+  constexpr std::int64_t kWasKnown = -3;
+  for (std::size_t c = 0; c < old_net.cell_count(); ++c)
+    if (!std::isfinite(old_rank[c]))
+      kept.emplace(periodic_cell_key(old_net.topology.cells[c]), kWasKnown);
   std::vector<std::int64_t> position(nc, -1);
   std::vector<double> rank(nc, none);
+  std::vector<bool> was_known(nc, false);
   for (std::size_t c = 0; c < nc; ++c) {
     const auto it = kept.find(periodic_cell_key(net.topology.cells[c]));
     if (it == kept.end()) continue;
+    if (it->second == kWasKnown) {
+      was_known[c] = true;
+      continue;
+    }
     position[c] = it->second;
     rank[c] = static_cast<double>(it->second);
   }
@@ -143,9 +153,9 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
   for (int sweep = 0; sweep < kPlacementSweeps; ++sweep) {
     bool moved = false;
     for (std::size_t c : fresh)
-      for (int f = 0; f < 4; ++f) {
+      for (int f = 0; f < 4 && !was_known[c]; ++f) {
         const std::size_t d = cell_across(net, c, f);
-        if (position[d] >= 0 || d == c || anchor[d] == kNone) continue;
+        if (position[d] >= 0 || was_known[d] || d == c || anchor[d] == kNone) continue;
         if (anchor[c] == kNone) {
           anchor[c] = anchor[d];
           moved = true;
@@ -159,7 +169,7 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
   std::vector<double> placed = rank; // ranks are old tree positions from here on
   for (std::size_t c : fresh)
     placed[c] = anchor[c] >= 0 ? static_cast<double>(anchor[c]) - 0.5 : static_cast<double>(n);
-  // (kNone left: a cluster of new cells with no kept cell around, after every old cell too.)
+  // (kNone left: a cluster of new cells with no ranked cell around, after every old cell too.)
   return placed;
 }
 
