@@ -20,7 +20,7 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   const auto n = static_cast<std::ptrdiff_t>(pos.size());
   const Vec3 inverse = scene.cell.inverse_size(), size = scene.cell.size;
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
-  std::vector<std::array<double, 2>> largest(team, {0.0, 0.0}); // squared, per thread
+  largest_.assign(team, {0.0, 0.0}); // squared, per thread (no allocation after the first step)
   // Cell::shortest and squaredNorm component by component (the same operations): through
   // Vec3 temporaries GCC stores x and z apart and reloads them as a pair, a
   // store-forwarding stall per particle in a loop that runs every step.
@@ -40,7 +40,7 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
         first = std::max(d2, first);
       }
     }
-    largest[omp_get_thread_num()] = {first, second};
+    largest_[omp_get_thread_num()] = {first, second};
   }
   double first = 0, second = 0;
   auto take = [&](double d) {
@@ -49,7 +49,7 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
       first = std::max(d, first);
     }
   };
-  for (const auto& l : largest) {
+  for (const auto& l : largest_) {
     take(std::sqrt(l[0]));
     take(std::sqrt(l[1]));
   }

@@ -6,6 +6,7 @@
 
 #include "core/scene.hpp"
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,7 @@ public:
 private:
   NeighbourSearchParams params_;
   std::vector<Vec3> reference_positions_;
+  mutable std::vector<std::array<double, 2>> largest_; ///< needs_rebuild's per-thread scratch
   double reference_plate_y_[2] = {0, 0};
   bool built_ = false;
   std::int64_t builds_ = 0;

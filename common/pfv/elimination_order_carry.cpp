@@ -11,12 +11,6 @@ namespace gouge::pfv {
 
 namespace {
 
-/// The cell across facet f of cell c (c itself across a facet on a plate or a small period).
-std::size_t cell_across(const PoreNetwork& net, std::size_t c, int f) {
-  const std::int32_t e = net.cell_throat[c][f];
-  return static_cast<std::size_t>(net.throat_cells[e / 2][1 - (e & 1)]);
-}
-
 /// Sweeps over the new cells that settle their anchors (a few suffice; a cell still
 /// unsettled after them only costs fill, which the factor's flops guard catches).
 constexpr int kPlacementSweeps = 64;
@@ -87,7 +81,7 @@ EliminationTree elimination_tree(const PoreNetwork& net, std::span<const double>
   for (std::int64_t k = 0; k < n; ++k) {
     const std::size_t c = tree.cell_at[k];
     for (int f = 0; f < 4; ++f) {
-      std::int64_t i = position[cell_across(net, c, f)];
+      std::int64_t i = position[net.cell_across(c, f)];
       if (i < 0 || i >= k) continue;
       while (ancestor[i] != -1 && ancestor[i] != k) {
         const std::int64_t next = ancestor[i];
@@ -146,7 +140,7 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
     if (position[c] >= 0) continue;
     fresh.push_back(c);
     for (int f = 0; f < 4; ++f) {
-      const std::int64_t k = position[cell_across(net, c, f)];
+      const std::int64_t k = position[net.cell_across(c, f)];
       if (k >= 0) anchor[c] = anchor[c] == kNone ? k : ancestry.common(anchor[c], k);
     }
   }
@@ -154,7 +148,7 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
     bool moved = false;
     for (std::size_t c : fresh)
       for (int f = 0; f < 4 && !was_known[c]; ++f) {
-        const std::size_t d = cell_across(net, c, f);
+        const std::size_t d = net.cell_across(c, f);
         if (position[d] >= 0 || was_known[d] || d == c || anchor[d] == kNone) continue;
         if (anchor[c] == kNone) {
           anchor[c] = anchor[d];

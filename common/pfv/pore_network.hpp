@@ -118,6 +118,12 @@ struct PoreNetwork {
 
   std::size_t cell_count() const { return topology.cells.size(); }
   std::size_t throat_count() const { return throat_cells.size(); }
+  /// The cell across facet f of cell c (c itself across a plate facet, or when a small
+  /// period makes a cell its own neighbour).
+  std::size_t cell_across(std::size_t c, int f) const {
+    const std::int32_t e = cell_throat[c][f];
+    return static_cast<std::size_t>(throat_cells[e / 2][1 - (e & 1)]);
+  }
   bool touches_plate(std::size_t cell, int plate) const { return (plate_mask[cell] >> plate) & 1u; }
 };
 

@@ -88,9 +88,8 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
     int m = 0;
     entries[m++] = {j, diag[j]};
     for (int f = 0; f < 4; ++f) {
-      const std::int32_t e = net.cell_throat[c][f];
-      const auto t = static_cast<std::size_t>(e / 2);
-      const std::size_t other = static_cast<std::size_t>(net.throat_cells[t][1 - (e & 1)]);
+      const auto t = static_cast<std::size_t>(net.cell_throat[c][f] / 2);
+      const std::size_t other = net.cell_across(c, f);
       if (other == c || row_[other] < 0 || row_[other] < j) continue;
       entries[m++] = {row_[other], -net.conductance[t]};
     }
@@ -148,9 +147,8 @@ void PressureSolver::build_elimination_rows(const PoreNetwork& net,
     const std::size_t c = cell_of_[j];
     diag_[k] = diag[j];
     for (int f = 0; f < 4; ++f) {
-      const std::int32_t e = net.cell_throat[c][f];
-      const auto t = static_cast<std::size_t>(e / 2);
-      const std::size_t other = static_cast<std::size_t>(net.throat_cells[t][1 - (e & 1)]);
+      const auto t = static_cast<std::size_t>(net.cell_throat[c][f] / 2);
+      const std::size_t other = net.cell_across(c, f);
       if (other == c || row_[other] < 0) continue;
       neighbour_[k][f] = slot_[other];
       coupling_[k][f] = -net.conductance[t];

@@ -86,8 +86,7 @@ TEST(EliminationOrderCarry, TreeParentsRankAboveChildrenAndReachNeighbours) {
   }
   for (std::int64_t k = 0; k < n; ++k)
     for (int f = 0; f < 4; ++f) {
-      const std::int32_t e = net.cell_throat[tree.cell_at[k]][f];
-      std::int64_t i = position[net.throat_cells[e / 2][1 - (e & 1)]];
+      std::int64_t i = position[net.cell_across(tree.cell_at[k], f)];
       if (i < 0 || i >= k) continue;
       while (i != -1 && i < k)
         i = tree.parent[i];
