@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 using namespace gouge;
@@ -54,6 +55,29 @@ double pressure_history_error(const std::vector<std::vector<double>>& a,
     worst = std::max(worst, std::abs(a[1][i] - ref[1][j]));
   }
   return worst;
+}
+
+/// Medians over the creep rows of an injection (imposed pressure above 0 and below the
+/// critical pressure): the largest departure of a pore's pressure from the imposed one,
+/// max(P_max - P_imposed, P_imposed - P_min), and the kinetic energy. Means and the
+/// critical pressure can agree while the pores' pressures swing and the grains rattle
+/// (fluid forces held over sub-cycled steps); these two show it.
+std::pair<double, double> creep_medians(const std::vector<std::vector<double>>& h, double pc) {
+  std::vector<double> spread, energy;
+  for (std::size_t i = 0; i < h[0].size(); ++i) {
+    const double imposed = h[3][i];
+    if (!(imposed > 0) || (std::isfinite(pc) && imposed >= pc)) continue;
+    spread.push_back(std::max(h[2][i] - imposed, imposed - h[4][i]));
+    energy.push_back(h[5][i]);
+  }
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const std::size_t m = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + m, v.end());
+    if (v.size() % 2) return v[m];
+    return 0.5 * (v[m] + *std::max_element(v.begin(), v.begin() + m));
+  };
+  return {median(spread), median(energy)};
 }
 
 /// One sentence from the runs: the cost and the error of the default against the reference.
@@ -187,9 +211,17 @@ int main(int argc, char** argv) {
         k.runs[i].observables["pressure_history_error"] = pressure_history_error(
             histories[i], histories[std::size_t(ref)], k.runs[i].observables["critical_pressure"],
             k.runs[std::size_t(ref)].observables["critical_pressure"]);
+      for (std::size_t i = 0; i < k.runs.size(); ++i) {
+        const auto [spread, energy] =
+            creep_medians(histories[i], k.runs[i].observables["critical_pressure"]);
+        k.runs[i].observables["creep_pressure_spread"] = spread;
+        k.runs[i].observables["creep_kinetic_energy"] = energy;
+      }
       k.columns = {{"critical_pressure", "critical pressure [kPa]", 1e-3},
                    {"critical_pressure_error", "critical pressure error [kPa]", 1e-3},
                    {"pressure_history_error", "mean pore pressure error [kPa]", 1e-3},
+                   {"creep_pressure_spread", "creep pore pressure spread [kPa]", 1e-3},
+                   {"creep_kinetic_energy", "creep kinetic energy [µJ]", 1e6},
                    {"fluid_solve_seconds", "fluid solve time [s]", 1}};
       k.errors = {{"critical_pressure_error", "critical pressure error [kPa]", 1e-3},
                   {"pressure_history_error", "mean pore pressure error [kPa]", 1e-3}};

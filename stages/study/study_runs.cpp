@@ -114,8 +114,12 @@ RunResult inject_to_rupture(const StudySetup& s, const std::string& knob, const 
   const auto& solve = column(t, "fluid_solve_time");
   r.observables["fluid_solve_seconds"] = solve.empty() ? kNaN : solve.back();
   if (history)
-    *history = {step, column(t, "mean_pore_pressure"), column(t, "max_pore_pressure"),
-                column(t, "imposed_pressure")};
+    *history = {step,
+                column(t, "mean_pore_pressure"),
+                column(t, "max_pore_pressure"),
+                column(t, "imposed_pressure"),
+                column(t, "min_pore_pressure"),
+                column(t, "kinetic_energy")};
   return r;
 }
 

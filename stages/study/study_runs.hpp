@@ -39,8 +39,9 @@ RunResult shear_to_strain(const StudySetup& s, const std::string& knob, const st
                           const std::string& compact, double strain,
                           const std::vector<std::string>& sets);
 
-/// Injection from `shear` to the rupture: critical pressure, and the history of the mean
-/// and largest pore pressure (kept for the comparison with the reference run).
+/// Injection from `shear` to the rupture: critical pressure, and its time series (kept for
+/// the comparison with the reference run): step, mean, largest, imposed and smallest pore
+/// pressure, kinetic energy.
 RunResult inject_to_rupture(const StudySetup& s, const std::string& knob, const std::string& value,
                             const std::string& shear, const std::vector<std::string>& sets,
                             std::vector<std::vector<double>>* pressure_history);
