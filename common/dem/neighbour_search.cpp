@@ -8,6 +8,16 @@
 
 namespace gouge {
 
+namespace {
+/// Keeps the two largest values seen (first >= second).
+inline void keep_two_largest(double d, double& first, double& second) {
+  if (d > second) {
+    second = std::min(d, first);
+    first = std::max(d, first);
+  }
+}
+} // namespace
+
 bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   if (!built_ || reference_positions_.size() != scene.particles.size()) return true;
   // A pair left out had a gap of at least the skin at the build, so it can touch only
@@ -34,27 +44,17 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
       const double dy = a.y() - b.y();
       dx -= size.x() * std::nearbyint(dx * inverse.x());
       dz -= size.z() * std::nearbyint(dz * inverse.z());
-      const double d2 = (dx * dx + dy * dy) + dz * dz;
-      if (d2 > second) {
-        second = std::min(d2, first);
-        first = std::max(d2, first);
-      }
+      keep_two_largest((dx * dx + dy * dy) + dz * dz, first, second);
     }
     largest_[omp_get_thread_num()] = {first, second};
   }
   double first = 0, second = 0;
-  auto take = [&](double d) {
-    if (d > second) {
-      second = std::min(d, first);
-      first = std::max(d, first);
-    }
-  };
   for (const auto& l : largest_) {
-    take(std::sqrt(l[0]));
-    take(std::sqrt(l[1]));
+    keep_two_largest(std::sqrt(l[0]), first, second);
+    keep_two_largest(std::sqrt(l[1]), first, second);
   }
   for (int k = 0; k < 2; ++k)
-    take(std::abs(scene.plates[k].position.y() - reference_plate_y_[k]));
+    keep_two_largest(std::abs(scene.plates[k].position.y() - reference_plate_y_[k]), first, second);
   return first + second >= params_.skin;
 }
 

@@ -146,8 +146,9 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
   }
   for (int sweep = 0; sweep < kPlacementSweeps; ++sweep) {
     bool moved = false;
-    for (std::size_t c : fresh)
-      for (int f = 0; f < 4 && !was_known[c]; ++f) {
+    for (std::size_t c : fresh) {
+      if (was_known[c]) continue;
+      for (int f = 0; f < 4; ++f) {
         const std::size_t d = net.cell_across(c, f);
         if (position[d] >= 0 || was_known[d] || d == c || anchor[d] == kNone) continue;
         if (anchor[c] == kNone) {
@@ -158,6 +159,7 @@ std::vector<double> carry_elimination_order(const PoreNetwork& old_net,
           moved = true;
         }
       }
+    }
     if (!moved) break;
   }
   std::vector<double> placed = rank; // ranks are old tree positions from here on
