@@ -57,7 +57,8 @@ void ContactEffect::rebuild(Scene& scene) {
     }
   }
   scene.contacts.swap(next);
-  results_.assign(pairs_.size(), JSideResult{});
+  results_.assign(pairs_.size(), ForceTorque{});
+  deferred_team_ = 0;
   const auto& radius = scene.particles.radius;
   const double E = params_.law.contact_modulus;
   normal_stiffness_.resize(pairs_.size());
@@ -91,6 +92,35 @@ void ContactEffect::rebuild(Scene& scene) {
       gather_contacts_[fill[pairs_[k].second]++] = static_cast<std::int32_t>(k);
 }
 
+std::ptrdiff_t ContactEffect::range_start(int t, int threads) const {
+  // Ranges of equal contact counts (the work), cut at particle boundaries; the last range
+  // runs to n whatever contacts its tail particles have.
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(first_contact_.size()) - 1;
+  if (t == threads) return n;
+  const std::int64_t target = static_cast<std::int64_t>(first_contact_[n]) * t / threads;
+  return std::lower_bound(first_contact_.begin(), first_contact_.begin() + n, target) -
+         first_contact_.begin();
+}
+
+void ContactEffect::plan_deferred(int threads) {
+  const std::size_t n = first_contact_.empty() ? 0 : first_contact_.size() - 1;
+  std::vector<std::ptrdiff_t> starts(static_cast<std::size_t>(threads) + 1);
+  for (int t = 0; t <= threads; ++t)
+    starts[t] = range_start(t, threads);
+  const auto owner = [&](std::int32_t i) {
+    return std::upper_bound(starts.begin(), starts.end(), i) - starts.begin();
+  };
+  deferred_.assign(n, 0);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::int32_t begin = gather_offsets_[j], end = gather_offsets_[j + 1];
+    if (begin == end) continue;
+    // Contributors are in list order, so by increasing i: the first and the last decide.
+    deferred_[j] = owner(pairs_[gather_contacts_[begin]].first) !=
+                   owner(pairs_[gather_contacts_[end - 1]].first);
+  }
+  deferred_team_ = threads;
+}
+
 void ContactEffect::add_forces(Scene& scene) {
   const double t0 = now();
   auto& P = scene.particles;
@@ -107,27 +137,28 @@ void ContactEffect::add_forces(Scene& scene) {
   // ContactBatch); plate contacts, few, one at a time. Each particle's sums are formed in
   // the same order whatever the range it falls in, so the thread count changes nothing.
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
+  if (deferred_team_ != team) plan_deferred(team);
   bodies_.resize(P.size());
   reactions_.resize(P.size());
+  actions_.resize(P.size());
+  // deferred_ holds for the team that actually runs; any other (never seen with dynamic
+  // teams off) defers every particle, which is always correct.
+  bool plan_holds = true;
 #pragma omp parallel num_threads(team)
   {
+    const int threads = omp_get_num_threads();
+#pragma omp single nowait
+    plan_holds = threads == deferred_team_;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t p = 0; p < n; ++p) {
       const Vec3& x = P.position[p];
       bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
-      reactions_[p] = Reaction{};
+      reactions_[p] = ForceTorque{};
+      actions_[p] = ForceTorque{};
     }
-    // Ranges of equal contact counts (the work), cut at particle boundaries; the last
-    // range runs to n whatever contacts its tail particles have.
-    const int threads = omp_get_num_threads();
-    const auto range_start = [&](int t) -> std::ptrdiff_t {
-      if (t == threads) return n;
-      const std::int64_t target = static_cast<std::int64_t>(first_contact_[n]) * t / threads;
-      return std::lower_bound(first_contact_.begin(), first_contact_.begin() + n, target) -
-             first_contact_.begin();
-    };
-    const std::ptrdiff_t i_begin = range_start(omp_get_thread_num());
-    const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1);
+    const bool direct = threads == deferred_team_;
+    const std::ptrdiff_t i_begin = range_start(omp_get_thread_num(), threads);
+    const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1, threads);
     ContactBatch batch;
     // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
     std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
@@ -142,7 +173,7 @@ void ContactEffect::add_forces(Scene& scene) {
       for (int e = 0; e < order_size; ++e) {
         const std::int32_t k = order_k[e];
         Contact& c = contacts[k];
-        Reaction& reaction = reactions_[c.i];
+        ForceTorque& reaction = reactions_[c.i];
         const int l = order_lane[e];
         if (l < 0) {
           const PlateResult& r = plate_result[-1 - l];
@@ -156,9 +187,13 @@ void ContactEffect::add_forces(Scene& scene) {
         const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
         reaction.force -= force;
         reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
-        JSideResult& r = results_[k];
-        r.force = force;
-        r.torque = Vec3(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+        const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+        if (direct && !deferred_[c.j]) {
+          ForceTorque& action = actions_[c.j];
+          action.force += force;
+          action.torque += torque;
+        } else
+          results_[k] = {force, torque};
       }
       batch.size = order_size = plate_size = 0;
     };
@@ -187,7 +222,7 @@ void ContactEffect::add_forces(Scene& scene) {
         // `&` keeps the touching test itself out of it.
         if (!touch & c.touching()) {
           c = Contact{c.i, c.j};
-          results_[k] = JSideResult{};
+          results_[k] = ForceTorque{};
         }
         // Branch-free compaction: the pair fills the next lane whether it touches or not,
         // and only a touching pair keeps it (about a third of the candidates do not touch,
@@ -216,7 +251,7 @@ void ContactEffect::add_forces(Scene& scene) {
         if (gap >= ri) {
           if (c.touching()) {
             c = Contact{c.i, c.j};
-            results_[k] = JSideResult{};
+            results_[k] = ForceTorque{};
           }
           continue;
         }
@@ -228,7 +263,7 @@ void ContactEffect::add_forces(Scene& scene) {
         kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
         kin.spin_sum = wi;
         const ContactResult res = update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
-        JSideResult& r = results_[k];
+        ForceTorque& r = results_[k];
         r.force = res.force;
         r.torque = -arm_j * res.moment_dir;
         plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
@@ -244,15 +279,22 @@ void ContactEffect::add_forces(Scene& scene) {
   const double t1 = now();
   timings_.contact_law += t1 - t0;
   // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions of
-  // its contacts (i < j, j), each sum in list order. Pairs that do not touch hold zero
-  // results, so they add nothing and need no test.
+  // its contacts (i < j, j), each sum in list order: for a deferred particle summed here
+  // from results_ (pairs that do not touch hold zero results, so they add nothing and need
+  // no test; adding a +0 leaves a sum unchanged), for the others formed by pass 1.
 #pragma omp parallel for schedule(static) if (n >= min_parallel_items())
   for (std::ptrdiff_t j = 0; j < n; ++j) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
-      const JSideResult& r = results_[gather_contacts_[e]];
-      f += r.force;
-      t += r.torque;
+    Vec3 f, t;
+    if (plan_holds && !deferred_[j]) {
+      f = actions_[j].force;
+      t = actions_[j].torque;
+    } else {
+      f = t = Vec3::Zero();
+      for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
+        const ForceTorque& r = results_[gather_contacts_[e]];
+        f += r.force;
+        t += r.torque;
+      }
     }
     P.force[j] += reactions_[j].force;
     P.torque[j] += reactions_[j].torque;

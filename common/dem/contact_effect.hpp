@@ -45,15 +45,18 @@ private:
   double tan_phi_;
   NeighbourSearch search_;
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;
-  /// What a contact does to its second body (particle j or the plate), per contact.
-  struct JSideResult {
+  /// A force and a torque on one body.
+  struct ForceTorque {
     Vec3 force = Vec3::Zero();  ///< N
     Vec3 torque = Vec3::Zero(); ///< N m (zero for a plate)
   };
-  /// Per contact k, in list order: pass 1 writes them in sequence.
-  std::vector<JSideResult> results_;
+  /// Per contact k, what it does to its second body (particle j or the plate), kept only
+  /// for plate contacts and for the contacts of a particle whose actions come from more
+  /// than one thread's range (deferred_[j]); pass 2 sums those through gather_contacts_.
+  /// A pair that does not touch holds zero here.
+  std::vector<ForceTorque> results_;
   /// Particle j's contacts (i, j) in list order, at gather_offsets_[j] ..
-  /// gather_offsets_[j + 1]: pass 2 reads results_ through them.
+  /// gather_offsets_[j + 1].
   std::vector<std::int32_t> gather_contacts_;
   /// Per particle, what the law reads of it, copied once per step: partner j's data in two
   /// adjacent cache lines instead of four scattered arrays.
@@ -65,17 +68,28 @@ private:
   std::vector<BodyState> bodies_;
   /// Per particle i, the sum of the reactions −F of its own contacts (i, ·) in list order,
   /// from zero: pass 1 forms them as the batches come back, pass 2 adds them.
-  struct Reaction {
-    Vec3 force = Vec3::Zero();  ///< N
-    Vec3 torque = Vec3::Zero(); ///< N m
-  };
-  std::vector<Reaction> reactions_;
+  std::vector<ForceTorque> reactions_;
+  /// Per particle j, the sum of the actions of its contacts (i < j, j) in list order, from
+  /// zero, formed by pass 1 as the batches come back. Every contributor i of a particle
+  /// whose deferred_ flag is clear lies in one thread's range, and a thread walks its
+  /// contacts in list order, so the sum has the order of the list whatever the thread
+  /// count. It replaces, for those particles, a per-contact store and a second,
+  /// scattered read of it.
+  std::vector<ForceTorque> actions_;
+  /// Per particle j, 1 when its contributors i span two threads' ranges (for
+  /// deferred_team_ threads): its actions are summed by pass 2 from results_ instead.
+  std::vector<std::uint8_t> deferred_;
+  int deferred_team_ = 0; ///< team size deferred_ was computed for; 0 after a rebuild
   /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
-  /// Per particle j, where its particle contacts (i, j) start in results_.
+  /// Per particle j, where its particle contacts (i, j) start in gather_contacts_.
   std::vector<std::int32_t> gather_offsets_;
   std::vector<std::int32_t> plate_contacts_;
+  /// First particle of thread t's range of pass 1 among threads (t = threads gives n).
+  std::ptrdiff_t range_start(int t, int threads) const;
+  /// Fills deferred_ for a team of threads.
+  void plan_deferred(int threads);
   ContactTimings timings_;
 };
 
