@@ -109,6 +109,7 @@ void NeighbourSearch::build(const Scene& scene,
   };
   const auto ox = offsets(nx, true), oz = offsets(nz, true);
   const bool small_x = nx < 3, small_z = nz < 3;
+  const Vec3 inverse = scene.cell.inverse_size();
 
   const double y_bottom = scene.plates[kBottom].position.y();
   const double y_top = scene.plates[kTop].position.y();
@@ -139,13 +140,21 @@ void NeighbourSearch::build(const Scene& scene,
           for (int dx : ox) {
             const int jx = small_x ? dx : ((ix + dx) % nx + nx) % nx;
             const std::size_t b = (static_cast<std::size_t>(jy) * nz + jz) * nx + jx;
-            for (std::int32_t k = bin_start[b]; k < bin_start[b + 1]; ++k) {
-              const std::int32_t j = bin_items[k];
-              if (j <= i) continue;
+            // A bin's items are in increasing particle order: start past i.
+            const std::int32_t* const first = bin_items.data() + bin_start[b];
+            const std::int32_t* const last = bin_items.data() + bin_start[b + 1];
+            for (const std::int32_t* it = std::upper_bound(first, last, i); it != last; ++it) {
+              const std::int32_t j = *it;
               const int gj = P.group[j];
               if (gi != 0 && gi == gj) continue;
-              const double gap = scene.cell.shortest(P.position[j] - xi).norm() - ri - P.radius[j];
-              if (gap < skin) partners.push_back(j);
+              // gap < skin as |d|² < (r_i + r_j + skin)², without a square root, widened
+              // by 1e-10 relative so that it holds every pair whose rounded gap is below
+              // the skin (the few it adds, ~1e-14 m beyond, are candidates that do not
+              // touch: they change no force).
+              const double reach = ri + P.radius[j] + skin;
+              if (scene.cell.shortest(P.position[j] - xi, inverse).squaredNorm() <
+                  reach * reach * (1 + 1e-10))
+                partners.push_back(j);
             }
           }
         }
