@@ -34,8 +34,10 @@ double now() {
 } // namespace
 
 void ContactEffect::before_forces(Scene& scene) {
+  // The displacement check runs inside add_forces' first loop, which reads the positions
+  // anyway; here only what needs no pass over the particles.
   const double t0 = now();
-  if (search_.needs_rebuild(scene) || scene.contacts.size() != pairs_.size()) rebuild(scene);
+  if (!search_.built_for(scene) || scene.contacts.size() != pairs_.size()) rebuild(scene);
   timings_.neighbour_search += now() - t0;
 }
 
@@ -122,7 +124,7 @@ void ContactEffect::plan_deferred(int threads) {
 }
 
 void ContactEffect::add_forces(Scene& scene) {
-  const double t0 = now();
+  double t0 = now();
   auto& P = scene.particles;
   auto& contacts = scene.contacts;
   const double ratio = params_.law.stiffness_ratio;
@@ -131,176 +133,207 @@ void ContactEffect::add_forces(Scene& scene) {
   const Vec3 inverse_size = scene.cell.inverse_size(), cell_size = scene.cell.size;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
 
-  // Pass 1, per thread over a fixed range of particles i and their own contacts (i, j > i)
-  // in list order: the law, the reaction on i summed in list order (reactions_), the action on j
-  // stored for pass 2. The touching particle pairs go through the law in batches (see
+  // One parallel region per step: the copy of the bodies with the list's displacement
+  // check; pass 1, per thread over a fixed range of particles i and their own contacts
+  // (i, j > i) in list order: the law, the reaction on i summed in list order
+  // (reactions_), the action on j summed (actions_) or stored for pass 2; pass 2, per
+  // particle. The touching particle pairs go through the law in batches (see
   // ContactBatch); plate contacts, few, one at a time. Each particle's sums are formed in
   // the same order whatever the range it falls in, so the thread count changes nothing.
+  // When the check asks for a rebuild, the region ends there, the list is rebuilt and the
+  // region runs again without the check.
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
-  if (deferred_team_ != team) plan_deferred(team);
   bodies_.resize(P.size());
   reactions_.resize(P.size());
   actions_.resize(P.size());
-  // deferred_ holds for the team that actually runs; any other (never seen with dynamic
-  // teams off) defers every particle, which is always correct.
-  bool plan_holds = true;
+  largest_.resize(team);
+  bool check_list = true, rebuild_needed = false;
+  double t1 = 0;
+  for (;;) {
+    if (deferred_team_ != team) plan_deferred(team);
+    rebuild_needed = false;
 #pragma omp parallel num_threads(team)
-  {
-    const int threads = omp_get_num_threads();
-#pragma omp single nowait
-    plan_holds = threads == deferred_team_;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t p = 0; p < n; ++p) {
-      const Vec3& x = P.position[p];
-      bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
-      reactions_[p] = ForceTorque{};
-      actions_[p] = ForceTorque{};
-    }
-    const bool direct = threads == deferred_team_;
-    const std::ptrdiff_t i_begin = range_start(omp_get_thread_num(), threads);
-    const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1, threads);
-    ContactBatch batch;
-    // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
-    std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
-    int order_size = 0;
-    struct PlateResult {
-      Vec3 force, arm_moment;
-    } plate_result[ContactBatch::capacity];
-    int plate_size = 0;
-    auto flush = [&] {
-      batch.pad();
-      update_contact_batch(batch, ratio, tan_phi, dt);
-      for (int e = 0; e < order_size; ++e) {
-        const std::int32_t k = order_k[e];
-        Contact& c = contacts[k];
-        ForceTorque& reaction = reactions_[c.i];
-        const int l = order_lane[e];
-        if (l < 0) {
-          const PlateResult& r = plate_result[-1 - l];
-          reaction.force -= r.force;
-          reaction.torque -= r.arm_moment;
-          continue;
-        }
-        c.normal = Vec3(batch.nx[l], batch.ny[l], batch.nz[l]);
-        c.normal_force = batch.fn[l];
-        c.shear_force = Vec3(batch.sx[l], batch.sy[l], batch.sz[l]);
-        const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
-        reaction.force -= force;
-        reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
-        const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-        if (direct && !deferred_[c.j]) {
-          ForceTorque& action = actions_[c.j];
-          action.force += force;
-          action.torque += torque;
-        } else
-          results_[k] = {force, torque};
+    {
+      const int threads = omp_get_num_threads();
+      double first = 0, second = 0; // squared displacements since the list's build
+#pragma omp for schedule(static) nowait
+      for (std::ptrdiff_t p = 0; p < n; ++p) {
+        const Vec3& x = P.position[p];
+        bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
+        reactions_[p] = ForceTorque{};
+        actions_[p] = ForceTorque{};
+        if (check_list)
+          NeighbourSearch::keep_two_largest(search_.displacement2(p, x, inverse_size, cell_size),
+                                            first, second);
       }
-      batch.size = order_size = plate_size = 0;
-    };
-
-    const std::int32_t k_end = first_contact_[i_end];
-    for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
-      Contact& c = contacts[k];
-      const int i = c.i;
-      const BodyState& bi = bodies_[i];
-      const double ri = bi.radius;
-      const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
-      if (c.j >= 0) {
-        const int j = c.j;
-        const BodyState& bj = bodies_[j];
-        const double rj = bj.radius;
-        // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
-        // z separately and reloads them as a pair, a store-forwarding stall per pair.
-        double dx = bj.x - xi.x(), dz = bj.z - xi.z();
-        const double dy = bj.y - xi.y();
-        dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
-        dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
-        const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
-        const double reach = ri + rj;
-        const bool touch = dist2 < reach * reach;
-        // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
-        // `&` keeps the touching test itself out of it.
-        if (!touch & c.touching()) {
-          c = Contact{c.i, c.j};
-          results_[k] = ForceTorque{};
-        }
-        // Branch-free compaction: the pair fills the next lane whether it touches or not,
-        // and only a touching pair keeps it (about a third of the candidates do not touch,
-        // in no order a branch predictor could learn).
-        const int l = batch.size;
-        batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
-        batch.dist2[l] = dist2;
-        batch.reach[l] = reach;
-        batch.ri[l] = ri, batch.rj[l] = rj;
-        batch.kn[l] = normal_stiffness_[k];
-        const Vec3 dv = bj.velocity - vi, wj = bj.spin;
-        batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
-        batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
-        batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-        batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
-        batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
-        batch.osz[l] = c.shear_force.z();
-        order_k[order_size] = k;
-        order_lane[order_size] = l;
-        batch.size += touch;
-        order_size += touch;
+      if (check_list) {
+        largest_[omp_get_thread_num()] = {first, second};
+#pragma omp barrier
+#pragma omp single
+        rebuild_needed = search_.exceeds_skin(largest_.data(), threads, scene);
       } else {
-        const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
-        const double face = scene.plates[plate].position.y();
-        const double gap = plate == kBottom ? xi.y() - face : face - xi.y();
-        if (gap >= ri) {
-          if (c.touching()) {
-            c = Contact{c.i, c.j};
-            results_[k] = ForceTorque{};
+#pragma omp barrier
+      }
+      // deferred_ holds for the team that actually runs; any other (never seen with dynamic
+      // teams off) defers every particle, which is always correct.
+      const bool direct = threads == deferred_team_;
+      if (!rebuild_needed) {
+        const std::ptrdiff_t i_begin = range_start(omp_get_thread_num(), threads);
+        const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1, threads);
+        ContactBatch batch;
+        // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
+        std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
+        int order_size = 0;
+        struct PlateResult {
+          Vec3 force, arm_moment;
+        } plate_result[ContactBatch::capacity];
+        int plate_size = 0;
+        auto flush = [&] {
+          batch.pad();
+          update_contact_batch(batch, ratio, tan_phi, dt);
+          for (int e = 0; e < order_size; ++e) {
+            const std::int32_t k = order_k[e];
+            Contact& c = contacts[k];
+            ForceTorque& reaction = reactions_[c.i];
+            const int l = order_lane[e];
+            if (l < 0) {
+              const PlateResult& r = plate_result[-1 - l];
+              reaction.force -= r.force;
+              reaction.torque -= r.arm_moment;
+              continue;
+            }
+            c.normal = Vec3(batch.nx[l], batch.ny[l], batch.nz[l]);
+            c.normal_force = batch.fn[l];
+            c.shear_force = Vec3(batch.sx[l], batch.sy[l], batch.sz[l]);
+            const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
+            reaction.force -= force;
+            reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
+            const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+            if (direct && !deferred_[c.j]) {
+              ForceTorque& action = actions_[c.j];
+              action.force += force;
+              action.torque += torque;
+            } else
+              results_[k] = {force, torque};
           }
-          continue;
-        }
-        ContactKinematics kin;
-        kin.overlap = ri - gap;
-        kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
-        const double arm_i = ri - 0.5 * kin.overlap;
-        const double arm_j = 0;
-        kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
-        kin.spin_sum = wi;
-        const ContactResult res = update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
-        ForceTorque& r = results_[k];
-        r.force = res.force;
-        r.torque = -arm_j * res.moment_dir;
-        plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
-        order_k[order_size] = k;
-        order_lane[order_size++] = -1 - plate_size++;
-      }
-      // Lanes and plate slots together never exceed the capacity.
-      if (order_size == ContactBatch::capacity) flush();
-    }
-    flush();
-  }
+          batch.size = order_size = plate_size = 0;
+        };
 
-  const double t1 = now();
-  timings_.contact_law += t1 - t0;
-  // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions of
-  // its contacts (i < j, j), each sum in list order: for a deferred particle summed here
-  // from results_ (pairs that do not touch hold zero results, so they add nothing and need
-  // no test; adding a +0 leaves a sum unchanged), for the others formed by pass 1.
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-  for (std::ptrdiff_t j = 0; j < n; ++j) {
-    Vec3 f, t;
-    if (plan_holds && !deferred_[j]) {
-      f = actions_[j].force;
-      t = actions_[j].torque;
-    } else {
-      f = t = Vec3::Zero();
-      for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
-        const ForceTorque& r = results_[gather_contacts_[e]];
-        f += r.force;
-        t += r.torque;
+        const std::int32_t k_end = first_contact_[i_end];
+        for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
+          Contact& c = contacts[k];
+          const int i = c.i;
+          const BodyState& bi = bodies_[i];
+          const double ri = bi.radius;
+          const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
+          if (c.j >= 0) {
+            const int j = c.j;
+            const BodyState& bj = bodies_[j];
+            const double rj = bj.radius;
+            // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
+            // z separately and reloads them as a pair, a store-forwarding stall per pair.
+            double dx = bj.x - xi.x(), dz = bj.z - xi.z();
+            const double dy = bj.y - xi.y();
+            dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
+            dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
+            const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
+            const double reach = ri + rj;
+            const bool touch = dist2 < reach * reach;
+            // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
+            // `&` keeps the touching test itself out of it.
+            if (!touch & c.touching()) {
+              c = Contact{c.i, c.j};
+              results_[k] = ForceTorque{};
+            }
+            // Branch-free compaction: the pair fills the next lane whether it touches or not,
+            // and only a touching pair keeps it (about a third of the candidates do not touch,
+            // in no order a branch predictor could learn).
+            const int l = batch.size;
+            batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
+            batch.dist2[l] = dist2;
+            batch.reach[l] = reach;
+            batch.ri[l] = ri, batch.rj[l] = rj;
+            batch.kn[l] = normal_stiffness_[k];
+            const Vec3 dv = bj.velocity - vi, wj = bj.spin;
+            batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
+            batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+            batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+            batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
+            batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
+            batch.osz[l] = c.shear_force.z();
+            order_k[order_size] = k;
+            order_lane[order_size] = l;
+            batch.size += touch;
+            order_size += touch;
+          } else {
+            const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
+            const double face = scene.plates[plate].position.y();
+            const double gap = plate == kBottom ? xi.y() - face : face - xi.y();
+            if (gap >= ri) {
+              if (c.touching()) {
+                c = Contact{c.i, c.j};
+                results_[k] = ForceTorque{};
+              }
+              continue;
+            }
+            ContactKinematics kin;
+            kin.overlap = ri - gap;
+            kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
+            const double arm_i = ri - 0.5 * kin.overlap;
+            const double arm_j = 0;
+            kin.relative_velocity =
+                scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
+            kin.spin_sum = wi;
+            const ContactResult res =
+                update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
+            ForceTorque& r = results_[k];
+            r.force = res.force;
+            r.torque = -arm_j * res.moment_dir;
+            plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
+            order_k[order_size] = k;
+            order_lane[order_size++] = -1 - plate_size++;
+          }
+          // Lanes and plate slots together never exceed the capacity.
+          if (order_size == ContactBatch::capacity) flush();
+        }
+        flush();
+#pragma omp barrier
+#pragma omp masked
+        t1 = now();
+        // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
+        // of its contacts (i < j, j), each sum in list order: for a deferred particle summed
+        // here from results_ (pairs that do not touch hold zero results, so they add nothing
+        // and need no test; adding a +0 leaves a sum unchanged), for the others formed by
+        // pass 1.
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t j = 0; j < n; ++j) {
+          Vec3 f, t;
+          if (direct && !deferred_[j]) {
+            f = actions_[j].force;
+            t = actions_[j].torque;
+          } else {
+            f = t = Vec3::Zero();
+            for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
+              const ForceTorque& r = results_[gather_contacts_[e]];
+              f += r.force;
+              t += r.torque;
+            }
+          }
+          P.force[j] += reactions_[j].force;
+          P.torque[j] += reactions_[j].torque;
+          P.force[j] += f;
+          P.torque[j] += t;
+        }
       }
     }
-    P.force[j] += reactions_[j].force;
-    P.torque[j] += reactions_[j].torque;
-    P.force[j] += f;
-    P.torque[j] += t;
+    if (!rebuild_needed) break;
+    const double tr = now();
+    rebuild(scene);
+    timings_.neighbour_search += now() - tr;
+    t0 += now() - tr; // the rebuild is the neighbour search's, not the law's
+    check_list = false;
   }
+  timings_.contact_law += t1 - t0;
   for (std::size_t p = 0; p < plate_contacts_.size(); ++p)
     scene.plates[contacts[plate_contacts_[p]].j == kBottomPlateIndex ? kBottom : kTop].force +=
         results_[plate_contacts_[p]].force;

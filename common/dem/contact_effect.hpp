@@ -18,8 +18,8 @@ struct ContactEffectParams {
 
 /// Wall time spent in each part of the effect (s), for benchmarks.
 struct ContactTimings {
-  double neighbour_search = 0; ///< checks and rebuilds of the Verlet list
-  double contact_law = 0;      ///< the law on every candidate pair
+  double neighbour_search = 0; ///< rebuilds of the Verlet list (its check is in contact_law)
+  double contact_law = 0;      ///< the bodies' copy with the list's check, the law on every pair
   double gather = 0;           ///< sums per particle and per plate
 };
 
@@ -80,6 +80,8 @@ private:
   /// deferred_team_ threads): its actions are summed by pass 2 from results_ instead.
   std::vector<std::uint8_t> deferred_;
   int deferred_team_ = 0; ///< team size deferred_ was computed for; 0 after a rebuild
+  /// Per thread, the two largest squared displacements since the list's build.
+  std::vector<std::array<double, 2>> largest_;
   /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)

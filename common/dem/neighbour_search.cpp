@@ -8,18 +8,8 @@
 
 namespace gouge {
 
-namespace {
-/// Keeps the two largest values seen (first >= second).
-inline void keep_two_largest(double d, double& first, double& second) {
-  if (d > second) {
-    second = std::min(d, first);
-    first = std::max(d, first);
-  }
-}
-} // namespace
-
 bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
-  if (!built_ || reference_positions_.size() != scene.particles.size()) return true;
+  if (!built_for(scene)) return true;
   // A pair left out had a gap of at least the skin at the build, so it can touch only
   // once its two bodies have moved the skin between them: rebuild when the two largest
   // displacements (particles and plates) add up to it. Not when one body has moved half
@@ -31,27 +21,23 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   const Vec3 inverse = scene.cell.inverse_size(), size = scene.cell.size;
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
   largest_.assign(team, {0.0, 0.0}); // squared, per thread (no allocation after the first step)
-  // Cell::shortest and squaredNorm component by component (the same operations): through
-  // Vec3 temporaries GCC stores x and z apart and reloads them as a pair, a
-  // store-forwarding stall per particle in a loop that runs every step.
 #pragma omp parallel num_threads(team)
   {
     double first = 0, second = 0;
 #pragma omp for schedule(static) nowait
-    for (std::ptrdiff_t p = 0; p < n; ++p) {
-      const Vec3 &a = pos[p], &b = reference_positions_[p];
-      double dx = a.x() - b.x(), dz = a.z() - b.z();
-      const double dy = a.y() - b.y();
-      dx -= size.x() * std::nearbyint(dx * inverse.x());
-      dz -= size.z() * std::nearbyint(dz * inverse.z());
-      keep_two_largest((dx * dx + dy * dy) + dz * dz, first, second);
-    }
+    for (std::ptrdiff_t p = 0; p < n; ++p)
+      keep_two_largest(displacement2(p, pos[p], inverse, size), first, second);
     largest_[omp_get_thread_num()] = {first, second};
   }
+  return exceeds_skin(largest_.data(), team, scene);
+}
+
+bool NeighbourSearch::exceeds_skin(const std::array<double, 2>* largest2, int count,
+                                   const Scene& scene) const {
   double first = 0, second = 0;
-  for (const auto& l : largest_) {
-    keep_two_largest(std::sqrt(l[0]), first, second);
-    keep_two_largest(std::sqrt(l[1]), first, second);
+  for (int t = 0; t < count; ++t) {
+    keep_two_largest(std::sqrt(largest2[t][0]), first, second);
+    keep_two_largest(std::sqrt(largest2[t][1]), first, second);
   }
   for (int k = 0; k < 2; ++k)
     keep_two_largest(std::abs(scene.plates[k].position.y() - reference_plate_y_[k]), first, second);

@@ -6,7 +6,9 @@
 
 #include "core/scene.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +24,36 @@ public:
 
   /// True when the list must be rebuilt before computing forces on scene's positions.
   bool needs_rebuild(const Scene& scene) const;
+
+  // needs_rebuild in parts, for a caller that reads the positions in a loop of its own:
+  // built_for, then displacement2 of every particle kept by keep_two_largest per thread,
+  // then exceeds_skin on the per-thread pairs. The same decision as needs_rebuild.
+
+  /// True when a list was built for scene's particle count.
+  bool built_for(const Scene& scene) const {
+    return built_ && reference_positions_.size() == scene.particles.size();
+  }
+  /// Squared displacement of particle p, now at x, since the build (shortest image along x
+  /// and z; inverse = 1 / size). Component by component: through Vec3 temporaries GCC
+  /// stores x and z apart and reloads them as a pair, a store-forwarding stall per particle.
+  double displacement2(std::size_t p, const Vec3& x, const Vec3& inverse, const Vec3& size) const {
+    const Vec3& b = reference_positions_[p];
+    double dx = x.x() - b.x(), dz = x.z() - b.z();
+    const double dy = x.y() - b.y();
+    dx -= size.x() * std::nearbyint(dx * inverse.x());
+    dz -= size.z() * std::nearbyint(dz * inverse.z());
+    return (dx * dx + dy * dy) + dz * dz;
+  }
+  /// Keeps the two largest values seen (first >= second).
+  static void keep_two_largest(double d, double& first, double& second) {
+    if (d > second) {
+      second = std::min(d, first);
+      first = std::max(d, first);
+    }
+  }
+  /// From the two largest squared displacements of each of `count` particle ranges and the
+  /// plates' moves: true when the two largest displacements add up to the skin.
+  bool exceeds_skin(const std::array<double, 2>* largest2, int count, const Scene& scene) const;
 
   /// Candidate pairs sorted by (i, j): particle pairs (j > i) and plate pairs
   /// (j = kBottomPlateIndex / kTopPlateIndex). Pairs of particles glued to the same plate,
