@@ -123,13 +123,163 @@ void ContactEffect::plan_deferred(int threads) {
   deferred_team_ = threads;
 }
 
-void ContactEffect::add_forces(Scene& scene) {
-  double t0 = now();
-  auto& P = scene.particles;
+void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end,
+                                 bool direct) {
   auto& contacts = scene.contacts;
   const double ratio = params_.law.stiffness_ratio;
   const double dt = scene.clock.dt;
   const double tan_phi = tan_phi_;
+  const Vec3 inverse_size = scene.cell.inverse_size(), cell_size = scene.cell.size;
+  ContactBatch batch;
+  // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
+  std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
+  int order_size = 0;
+  struct PlateResult {
+    Vec3 force, arm_moment;
+  } plate_result[ContactBatch::capacity];
+  int plate_size = 0;
+  auto flush = [&] {
+    batch.pad();
+    update_contact_batch(batch, ratio, tan_phi, dt);
+    for (int e = 0; e < order_size; ++e) {
+      const std::int32_t k = order_k[e];
+      Contact& c = contacts[k];
+      ForceTorque& reaction = reactions_[c.i];
+      const int l = order_lane[e];
+      if (l < 0) {
+        const PlateResult& r = plate_result[-1 - l];
+        reaction.force -= r.force;
+        reaction.torque -= r.arm_moment;
+        continue;
+      }
+      c.normal = Vec3(batch.nx[l], batch.ny[l], batch.nz[l]);
+      c.normal_force = batch.fn[l];
+      c.shear_force = Vec3(batch.sx[l], batch.sy[l], batch.sz[l]);
+      const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
+      reaction.force -= force;
+      reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
+      const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+      if (direct && !deferred_[c.j]) {
+        ForceTorque& action = actions_[c.j];
+        action.force += force;
+        action.torque += torque;
+      } else
+        results_[k] = {force, torque};
+    }
+    batch.size = order_size = plate_size = 0;
+  };
+
+  const std::int32_t k_end = first_contact_[i_end];
+  for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
+    Contact& c = contacts[k];
+    const int i = c.i;
+    const BodyState& bi = bodies_[i];
+    const double ri = bi.radius;
+    const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
+    if (c.j >= 0) {
+      const int j = c.j;
+      const BodyState& bj = bodies_[j];
+      const double rj = bj.radius;
+      // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
+      // z separately and reloads them as a pair, a store-forwarding stall per pair.
+      double dx = bj.x - xi.x(), dz = bj.z - xi.z();
+      const double dy = bj.y - xi.y();
+      dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
+      dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
+      const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
+      const double reach = ri + rj;
+      const bool touch = dist2 < reach * reach;
+      // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
+      // `&` keeps the touching test itself out of it.
+      if (!touch & c.touching()) {
+        c = Contact{c.i, c.j};
+        results_[k] = ForceTorque{};
+      }
+      // Branch-free compaction: the pair fills the next lane whether it touches or not,
+      // and only a touching pair keeps it (about a third of the candidates do not touch,
+      // in no order a branch predictor could learn).
+      const int l = batch.size;
+      batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
+      batch.dist2[l] = dist2;
+      batch.reach[l] = reach;
+      batch.ri[l] = ri, batch.rj[l] = rj;
+      batch.kn[l] = normal_stiffness_[k];
+      const Vec3 dv = bj.velocity - vi, wj = bj.spin;
+      batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
+      batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
+      batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
+      batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
+      batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
+      batch.osz[l] = c.shear_force.z();
+      order_k[order_size] = k;
+      order_lane[order_size] = l;
+      batch.size += touch;
+      order_size += touch;
+    } else {
+      const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
+      const double face = scene.plates[plate].position.y();
+      const double gap = plate == kBottom ? xi.y() - face : face - xi.y();
+      if (gap >= ri) {
+        if (c.touching()) {
+          c = Contact{c.i, c.j};
+          results_[k] = ForceTorque{};
+        }
+        continue;
+      }
+      ContactKinematics kin;
+      kin.overlap = ri - gap;
+      kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
+      const double arm_i = ri - 0.5 * kin.overlap;
+      const double arm_j = 0;
+      kin.relative_velocity = scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
+      kin.spin_sum = wi;
+      const ContactResult res = update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
+      ForceTorque& r = results_[k];
+      r.force = res.force;
+      r.torque = -arm_j * res.moment_dir;
+      plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
+      order_k[order_size] = k;
+      order_lane[order_size++] = -1 - plate_size++;
+    }
+    // Lanes and plate slots together never exceed the capacity.
+    if (order_size == ContactBatch::capacity) flush();
+  }
+  flush();
+}
+
+void ContactEffect::sum_per_particle(Scene& scene, bool direct) {
+  auto& P = scene.particles;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
+  // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
+  // of its contacts (i < j, j), each sum in list order: for a deferred particle summed
+  // here from results_ (pairs that do not touch hold zero results, so they add nothing
+  // and need no test; adding a +0 leaves a sum unchanged), for the others formed by
+  // pass 1.
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t j = 0; j < n; ++j) {
+    Vec3 f, t;
+    if (direct && !deferred_[j]) {
+      f = actions_[j].force;
+      t = actions_[j].torque;
+    } else {
+      f = t = Vec3::Zero();
+      for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
+        const ForceTorque& r = results_[gather_contacts_[e]];
+        f += r.force;
+        t += r.torque;
+      }
+    }
+    P.force[j] += reactions_[j].force;
+    P.torque[j] += reactions_[j].torque;
+    P.force[j] += f;
+    P.torque[j] += t;
+  }
+}
+
+void ContactEffect::add_forces(Scene& scene) {
+  double t0 = now();
+  auto& P = scene.particles;
+  auto& contacts = scene.contacts;
   const Vec3 inverse_size = scene.cell.inverse_size(), cell_size = scene.cell.size;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
 
@@ -178,152 +328,12 @@ void ContactEffect::add_forces(Scene& scene) {
       // teams off) defers every particle, which is always correct.
       const bool direct = threads == deferred_team_;
       if (!rebuild_needed) {
-        const std::ptrdiff_t i_begin = range_start(omp_get_thread_num(), threads);
-        const std::ptrdiff_t i_end = range_start(omp_get_thread_num() + 1, threads);
-        ContactBatch batch;
-        // Batched contacts in list order: a lane of batch, or −1 − (slot in plate_result).
-        std::int32_t order_k[ContactBatch::capacity], order_lane[ContactBatch::capacity];
-        int order_size = 0;
-        struct PlateResult {
-          Vec3 force, arm_moment;
-        } plate_result[ContactBatch::capacity];
-        int plate_size = 0;
-        auto flush = [&] {
-          batch.pad();
-          update_contact_batch(batch, ratio, tan_phi, dt);
-          for (int e = 0; e < order_size; ++e) {
-            const std::int32_t k = order_k[e];
-            Contact& c = contacts[k];
-            ForceTorque& reaction = reactions_[c.i];
-            const int l = order_lane[e];
-            if (l < 0) {
-              const PlateResult& r = plate_result[-1 - l];
-              reaction.force -= r.force;
-              reaction.torque -= r.arm_moment;
-              continue;
-            }
-            c.normal = Vec3(batch.nx[l], batch.ny[l], batch.nz[l]);
-            c.normal_force = batch.fn[l];
-            c.shear_force = Vec3(batch.sx[l], batch.sy[l], batch.sz[l]);
-            const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
-            reaction.force -= force;
-            reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
-            const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-            if (direct && !deferred_[c.j]) {
-              ForceTorque& action = actions_[c.j];
-              action.force += force;
-              action.torque += torque;
-            } else
-              results_[k] = {force, torque};
-          }
-          batch.size = order_size = plate_size = 0;
-        };
-
-        const std::int32_t k_end = first_contact_[i_end];
-        for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
-          Contact& c = contacts[k];
-          const int i = c.i;
-          const BodyState& bi = bodies_[i];
-          const double ri = bi.radius;
-          const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
-          if (c.j >= 0) {
-            const int j = c.j;
-            const BodyState& bj = bodies_[j];
-            const double rj = bj.radius;
-            // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
-            // z separately and reloads them as a pair, a store-forwarding stall per pair.
-            double dx = bj.x - xi.x(), dz = bj.z - xi.z();
-            const double dy = bj.y - xi.y();
-            dx -= cell_size.x() * std::nearbyint(dx * inverse_size.x());
-            dz -= cell_size.z() * std::nearbyint(dz * inverse_size.z());
-            const double dist2 = (dx * dx + dy * dy) + dz * dz; // Eigen's squaredNorm order
-            const double reach = ri + rj;
-            const bool touch = dist2 < reach * reach;
-            // Contact lost: no force, no history (new pairs start at 0). Rare, so a branch;
-            // `&` keeps the touching test itself out of it.
-            if (!touch & c.touching()) {
-              c = Contact{c.i, c.j};
-              results_[k] = ForceTorque{};
-            }
-            // Branch-free compaction: the pair fills the next lane whether it touches or not,
-            // and only a touching pair keeps it (about a third of the candidates do not touch,
-            // in no order a branch predictor could learn).
-            const int l = batch.size;
-            batch.dx[l] = dx, batch.dy[l] = dy, batch.dz[l] = dz;
-            batch.dist2[l] = dist2;
-            batch.reach[l] = reach;
-            batch.ri[l] = ri, batch.rj[l] = rj;
-            batch.kn[l] = normal_stiffness_[k];
-            const Vec3 dv = bj.velocity - vi, wj = bj.spin;
-            batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
-            batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
-            batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
-            batch.onx[l] = c.normal.x(), batch.ony[l] = c.normal.y(), batch.onz[l] = c.normal.z();
-            batch.osx[l] = c.shear_force.x(), batch.osy[l] = c.shear_force.y(),
-            batch.osz[l] = c.shear_force.z();
-            order_k[order_size] = k;
-            order_lane[order_size] = l;
-            batch.size += touch;
-            order_size += touch;
-          } else {
-            const int plate = c.j == kBottomPlateIndex ? kBottom : kTop;
-            const double face = scene.plates[plate].position.y();
-            const double gap = plate == kBottom ? xi.y() - face : face - xi.y();
-            if (gap >= ri) {
-              if (c.touching()) {
-                c = Contact{c.i, c.j};
-                results_[k] = ForceTorque{};
-              }
-              continue;
-            }
-            ContactKinematics kin;
-            kin.overlap = ri - gap;
-            kin.normal = Vec3(0, plate == kBottom ? -1.0 : 1.0, 0);
-            const double arm_i = ri - 0.5 * kin.overlap;
-            const double arm_j = 0;
-            kin.relative_velocity =
-                scene.plates[plate].velocity - vi - arm_i * wi.cross(kin.normal);
-            kin.spin_sum = wi;
-            const ContactResult res =
-                update_contact(c, kin, normal_stiffness_[k], ratio, tan_phi, dt);
-            ForceTorque& r = results_[k];
-            r.force = res.force;
-            r.torque = -arm_j * res.moment_dir;
-            plate_result[plate_size] = {res.force, arm_i * res.moment_dir};
-            order_k[order_size] = k;
-            order_lane[order_size++] = -1 - plate_size++;
-          }
-          // Lanes and plate slots together never exceed the capacity.
-          if (order_size == ContactBatch::capacity) flush();
-        }
-        flush();
+        law_on_range(scene, range_start(omp_get_thread_num(), threads),
+                     range_start(omp_get_thread_num() + 1, threads), direct);
 #pragma omp barrier
 #pragma omp masked
         t1 = now();
-        // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
-        // of its contacts (i < j, j), each sum in list order: for a deferred particle summed
-        // here from results_ (pairs that do not touch hold zero results, so they add nothing
-        // and need no test; adding a +0 leaves a sum unchanged), for the others formed by
-        // pass 1.
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t j = 0; j < n; ++j) {
-          Vec3 f, t;
-          if (direct && !deferred_[j]) {
-            f = actions_[j].force;
-            t = actions_[j].torque;
-          } else {
-            f = t = Vec3::Zero();
-            for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
-              const ForceTorque& r = results_[gather_contacts_[e]];
-              f += r.force;
-              t += r.torque;
-            }
-          }
-          P.force[j] += reactions_[j].force;
-          P.torque[j] += reactions_[j].torque;
-          P.force[j] += f;
-          P.torque[j] += t;
-        }
+        sum_per_particle(scene, direct);
       }
     }
     if (!rebuild_needed) break;

@@ -88,6 +88,11 @@ private:
   /// Per particle j, where its particle contacts (i, j) start in gather_contacts_.
   std::vector<std::int32_t> gather_offsets_;
   std::vector<std::int32_t> plate_contacts_;
+  /// Pass 1 on the particles [i_begin, i_end) and their own contacts (called by each
+  /// thread of add_forces' region on its range); direct: deferred_ holds for the team.
+  void law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end, bool direct);
+  /// Pass 2, a worksharing loop over the particles inside add_forces' region.
+  void sum_per_particle(Scene& scene, bool direct);
   /// First particle of thread t's range of pass 1 among threads (t = threads gives n).
   std::ptrdiff_t range_start(int t, int threads) const;
   /// Fills deferred_ for a team of threads.
