@@ -123,8 +123,7 @@ void ContactEffect::plan_deferred(int threads) {
   deferred_team_ = threads;
 }
 
-void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end,
-                                 bool direct) {
+void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end) {
   auto& contacts = scene.contacts;
   const double ratio = params_.law.stiffness_ratio;
   const double dt = scene.clock.dt;
@@ -159,7 +158,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
       reaction.force -= force;
       reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
       const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-      if (direct && !deferred_[c.j]) {
+      if (!deferred_[c.j]) {
         ForceTorque& action = actions_[c.j];
         action.force += force;
         action.torque += torque;
@@ -247,7 +246,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
   flush();
 }
 
-void ContactEffect::sum_per_particle(Scene& scene, bool direct) {
+void ContactEffect::sum_per_particle(Scene& scene) {
   auto& P = scene.particles;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
   // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
@@ -258,7 +257,7 @@ void ContactEffect::sum_per_particle(Scene& scene, bool direct) {
 #pragma omp for schedule(static)
   for (std::ptrdiff_t j = 0; j < n; ++j) {
     Vec3 f, t;
-    if (direct && !deferred_[j]) {
+    if (!deferred_[j]) {
       f = actions_[j].force;
       t = actions_[j].torque;
     } else {
@@ -296,11 +295,10 @@ void ContactEffect::add_forces(Scene& scene) {
   bodies_.resize(P.size());
   reactions_.resize(P.size());
   actions_.resize(P.size());
-  largest_.resize(team);
+  std::array<double, 2>* const largest = search_.displacement_scratch(team);
   bool check_list = true, rebuild_needed = false;
   double t1 = 0;
   for (;;) {
-    if (deferred_team_ != team) plan_deferred(team);
     rebuild_needed = false;
 #pragma omp parallel num_threads(team)
     {
@@ -316,24 +314,21 @@ void ContactEffect::add_forces(Scene& scene) {
           NeighbourSearch::keep_two_largest(search_.displacement2(p, x, inverse_size, cell_size),
                                             first, second);
       }
-      if (check_list) {
-        largest_[omp_get_thread_num()] = {first, second};
+      if (check_list) largest[omp_get_thread_num()] = {first, second};
 #pragma omp barrier
 #pragma omp single
-        rebuild_needed = search_.exceeds_skin(largest_.data(), threads, scene);
-      } else {
-#pragma omp barrier
+      {
+        // The deferred particles for the team that actually runs (after each rebuild).
+        if (deferred_team_ != threads) plan_deferred(threads);
+        if (check_list) rebuild_needed = search_.exceeds_skin(largest, threads, scene);
       }
-      // deferred_ holds for the team that actually runs; any other (never seen with dynamic
-      // teams off) defers every particle, which is always correct.
-      const bool direct = threads == deferred_team_;
       if (!rebuild_needed) {
         law_on_range(scene, range_start(omp_get_thread_num(), threads),
-                     range_start(omp_get_thread_num() + 1, threads), direct);
+                     range_start(omp_get_thread_num() + 1, threads));
 #pragma omp barrier
 #pragma omp masked
         t1 = now();
-        sum_per_particle(scene, direct);
+        sum_per_particle(scene);
       }
     }
     if (!rebuild_needed) break;

@@ -80,8 +80,6 @@ private:
   /// deferred_team_ threads): its actions are summed by pass 2 from results_ instead.
   std::vector<std::uint8_t> deferred_;
   int deferred_team_ = 0; ///< team size deferred_ was computed for; 0 after a rebuild
-  /// Per thread, the two largest squared displacements since the list's build.
-  std::vector<std::array<double, 2>> largest_;
   /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
@@ -89,10 +87,10 @@ private:
   std::vector<std::int32_t> gather_offsets_;
   std::vector<std::int32_t> plate_contacts_;
   /// Pass 1 on the particles [i_begin, i_end) and their own contacts (called by each
-  /// thread of add_forces' region on its range); direct: deferred_ holds for the team.
-  void law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end, bool direct);
+  /// thread of add_forces' region on its range, deferred_ planned for that team).
+  void law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end);
   /// Pass 2, a worksharing loop over the particles inside add_forces' region.
-  void sum_per_particle(Scene& scene, bool direct);
+  void sum_per_particle(Scene& scene);
   /// First particle of thread t's range of pass 1 among threads (t = threads gives n).
   std::ptrdiff_t range_start(int t, int threads) const;
   /// Fills deferred_ for a team of threads.

@@ -20,16 +20,16 @@ bool NeighbourSearch::needs_rebuild(const Scene& scene) const {
   const auto n = static_cast<std::ptrdiff_t>(pos.size());
   const Vec3 inverse = scene.cell.inverse_size(), size = scene.cell.size;
   const int team = n >= min_parallel_items() ? omp_get_max_threads() : 1;
-  largest_.assign(team, {0.0, 0.0}); // squared, per thread (no allocation after the first step)
+  std::array<double, 2>* const largest = displacement_scratch(team); // squared, per thread
 #pragma omp parallel num_threads(team)
   {
     double first = 0, second = 0;
 #pragma omp for schedule(static) nowait
     for (std::ptrdiff_t p = 0; p < n; ++p)
       keep_two_largest(displacement2(p, pos[p], inverse, size), first, second);
-    largest_[omp_get_thread_num()] = {first, second};
+    largest[omp_get_thread_num()] = {first, second};
   }
-  return exceeds_skin(largest_.data(), team, scene);
+  return exceeds_skin(largest, team, scene);
 }
 
 bool NeighbourSearch::exceeds_skin(const std::array<double, 2>* largest2, int count,

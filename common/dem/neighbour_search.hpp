@@ -26,8 +26,9 @@ public:
   bool needs_rebuild(const Scene& scene) const;
 
   // needs_rebuild in parts, for a caller that reads the positions in a loop of its own:
-  // built_for, then displacement2 of every particle kept by keep_two_largest per thread,
-  // then exceeds_skin on the per-thread pairs. The same decision as needs_rebuild.
+  // built_for, then displacement2 of every particle kept by keep_two_largest per thread
+  // in displacement_scratch, then exceeds_skin on the per-thread pairs. The same
+  // decision as needs_rebuild.
 
   /// True when a list was built for scene's particle count.
   bool built_for(const Scene& scene) const {
@@ -43,6 +44,12 @@ public:
     dx -= size.x() * std::nearbyint(dx * inverse.x());
     dz -= size.z() * std::nearbyint(dz * inverse.z());
     return (dx * dx + dy * dy) + dz * dz;
+  }
+  /// Per-thread slots, zeroed, for the two largest squared displacements of each of
+  /// `team` threads (the search's own scratch: valid until the next call).
+  std::array<double, 2>* displacement_scratch(int team) const {
+    largest_.assign(team, {0.0, 0.0}); // no allocation after the first step
+    return largest_.data();
   }
   /// Keeps the two largest values seen (first >= second).
   static void keep_two_largest(double d, double& first, double& second) {
@@ -66,7 +73,7 @@ public:
 private:
   NeighbourSearchParams params_;
   std::vector<Vec3> reference_positions_;
-  mutable std::vector<std::array<double, 2>> largest_; ///< needs_rebuild's per-thread scratch
+  mutable std::vector<std::array<double, 2>> largest_; ///< displacement_scratch's slots
   double reference_plate_y_[2] = {0, 0};
   bool built_ = false;
   std::int64_t builds_ = 0;
