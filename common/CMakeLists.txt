@@ -18,6 +18,11 @@ target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+# The direct contact path loads bodies at any 8-byte boundary: whole 32-byte loads, which
+# GCC's generic tuning would split in two halves and a merge.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_direct_avx2.cpp
+                            PROPERTIES COMPILE_OPTIONS
+                            "-mavx2;-ffp-contract=off;-mno-avx256-split-unaligned-load;-mno-avx256-split-unaligned-store")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx512.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx512.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off")

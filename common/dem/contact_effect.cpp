@@ -1,5 +1,6 @@
 #include "dem/contact_effect.hpp"
 #include "core/parallel.hpp"
+#include "core/simd.hpp"
 #include "dem/contact_batch.hpp"
 
 #include <algorithm>
@@ -20,7 +21,13 @@ double smallest_radius(const Particles& p) {
 
 ContactEffect::ContactEffect(const ContactEffectParams& params, const Scene& scene)
     : params_(params), tan_phi_(params.law.tan_friction()),
-      search_({params.skin_factor * smallest_radius(scene.particles)}) {}
+      search_({params.skin_factor * smallest_radius(scene.particles)}),
+      direct_(simd::supports(simd::Lanes::avx2)) {}
+
+bool ContactEffect::use_direct_path(bool on) {
+  direct_ = on && simd::supports(simd::Lanes::avx2);
+  return direct_;
+}
 
 void ContactEffect::set_friction_angle(double rad) {
   params_.law.friction_angle_rad = rad;
@@ -168,16 +175,17 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
     batch.size = order_size = plate_size = 0;
   };
 
-  const std::int32_t k_end = first_contact_[i_end];
-  for (std::int32_t k = first_contact_[i_begin]; k < k_end; ++k) {
+  // One candidate into the batch (a touching particle pair) or through the one-contact law
+  // (a plate contact).
+  auto stage = [&](std::int32_t k) {
     Contact& c = contacts[k];
     const int i = c.i;
-    const BodyState& bi = bodies_[i];
+    const ContactBody& bi = bodies_[i];
     const double ri = bi.radius;
-    const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity, wi = bi.spin;
+    const Vec3 xi(bi.x, bi.y, bi.z), vi = bi.velocity(), wi = bi.spin();
     if (c.j >= 0) {
       const int j = c.j;
-      const BodyState& bj = bodies_[j];
+      const ContactBody& bj = bodies_[j];
       const double rj = bj.radius;
       // Cell::shortest component by component: through a Vec3 temporary GCC stores x and
       // z separately and reloads them as a pair, a store-forwarding stall per pair.
@@ -203,7 +211,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
       batch.reach[l] = reach;
       batch.ri[l] = ri, batch.rj[l] = rj;
       batch.kn[l] = normal_stiffness_[k];
-      const Vec3 dv = bj.velocity - vi, wj = bj.spin;
+      const Vec3 dv = bj.velocity() - vi, wj = bj.spin();
       batch.dvx[l] = dv.x(), batch.dvy[l] = dv.y(), batch.dvz[l] = dv.z();
       batch.wix[l] = wi.x(), batch.wiy[l] = wi.y(), batch.wiz[l] = wi.z();
       batch.wjx[l] = wj.x(), batch.wjy[l] = wj.y(), batch.wjz[l] = wj.z();
@@ -223,7 +231,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
           c = Contact{c.i, c.j};
           results_[k] = ForceTorque{};
         }
-        continue;
+        return;
       }
       ContactKinematics kin;
       kin.overlap = ri - gap;
@@ -242,8 +250,33 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
     }
     // Lanes and plate slots together never exceed the capacity.
     if (order_size == ContactBatch::capacity) flush();
+  };
+  const DirectContactArgs direct{contacts.data(),
+                                 bodies_.data(),
+                                 normal_stiffness_.data(),
+                                 reactions_.data(),
+                                 actions_.data(),
+                                 results_.data(),
+                                 deferred_.data(),
+                                 cell_size.x(),
+                                 cell_size.z(),
+                                 inverse_size.x(),
+                                 inverse_size.z(),
+                                 ratio,
+                                 tan_phi,
+                                 dt};
+  const std::int32_t k_end = first_contact_[i_end];
+  std::int32_t k = first_contact_[i_begin];
+  while (k < k_end) {
+    // The direct path as far as it goes; the four candidates where it stops (a plate
+    // contact among them), or the tail, through the batch, flushed before the direct path
+    // resumes so that every sum keeps the list's order.
+    if (direct_) k = law_direct_avx2(direct, k, k_end);
+    const std::int32_t stop = direct_ ? std::min(k + 4, k_end) : k_end;
+    for (; k < stop; ++k)
+      stage(k);
+    flush();
   }
-  flush();
 }
 
 void ContactEffect::sum_per_particle(Scene& scene) {
@@ -307,7 +340,8 @@ void ContactEffect::add_forces(Scene& scene) {
 #pragma omp for schedule(static) nowait
       for (std::ptrdiff_t p = 0; p < n; ++p) {
         const Vec3& x = P.position[p];
-        bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], P.velocity[p], P.angular_velocity[p]};
+        const Vec3 &v = P.velocity[p], &w = P.angular_velocity[p];
+        bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], v.x(), v.y(), v.z(), w.x(), w.y(), w.z()};
         reactions_[p] = ForceTorque{};
         actions_[p] = ForceTorque{};
         if (check_list)

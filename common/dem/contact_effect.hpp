@@ -3,6 +3,7 @@
 // gather of the contact forces per particle and per plate.
 #pragma once
 
+#include "dem/contact_direct.hpp"
 #include "dem/linear_coulomb_contact.hpp"
 #include "dem/neighbour_search.hpp"
 #include "effects/effect.hpp"
@@ -35,6 +36,12 @@ public:
   double tan_friction() const { return tan_phi_; }
   void set_friction_angle(double rad);
   std::int64_t neighbour_builds() const { return search_.builds(); }
+  /// Whether the particle pairs go through the direct path (contact_direct.hpp, four
+  /// consecutive pairs read and written in place) or are staged into batches. The direct
+  /// path is the default where the processor has AVX2; both give the same bits, so the
+  /// switch is for tests and benchmarks. Refused (false) without AVX2.
+  bool use_direct_path(bool on);
+  bool direct_path() const { return direct_; }
   const ContactTimings& timings() const { return timings_; }
   void reset_timings() { timings_ = {}; }
 
@@ -45,11 +52,6 @@ private:
   double tan_phi_;
   NeighbourSearch search_;
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;
-  /// A force and a torque on one body.
-  struct ForceTorque {
-    Vec3 force = Vec3::Zero();  ///< N
-    Vec3 torque = Vec3::Zero(); ///< N m (zero for a plate)
-  };
   /// Per contact k, what it does to its second body (particle j or the plate), kept only
   /// for plate contacts and for the contacts of a particle whose actions come from more
   /// than one thread's range (deferred_[j]); pass 2 sums those through gather_contacts_.
@@ -58,14 +60,8 @@ private:
   /// Particle j's contacts (i, j) in list order, at gather_offsets_[j] ..
   /// gather_offsets_[j + 1].
   std::vector<std::int32_t> gather_contacts_;
-  /// Per particle, what the law reads of it, copied once per step: partner j's data in two
-  /// adjacent cache lines instead of four scattered arrays.
-  struct BodyState {
-    double x, y, z, radius; ///< m
-    Vec3 velocity;          ///< m/s
-    Vec3 spin;              ///< rad/s
-  };
-  std::vector<BodyState> bodies_;
+  /// Per particle, what the law reads of it, copied once per step.
+  std::vector<ContactBody> bodies_;
   /// Per particle i, the sum of the reactions −F of its own contacts (i, ·) in list order,
   /// from zero: pass 1 forms them as the batches come back, pass 2 adds them.
   std::vector<ForceTorque> reactions_;
@@ -80,6 +76,7 @@ private:
   /// deferred_team_ threads): its actions are summed by pass 2 from results_ instead.
   std::vector<std::uint8_t> deferred_;
   int deferred_team_ = 0; ///< team size deferred_ was computed for; 0 after a rebuild
+  bool direct_;           ///< see use_direct_path
   /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)

@@ -1,10 +1,12 @@
 // bench-dem_shear: DEM step rate of the drained-shear scene.
-//   bench-dem_shear CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS]
+//   bench-dem_shear CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS] [batched]
 // Loads a compacted (or sheared) checkpoint, sets up the shear stage exactly as
 // gouge-shear does (glue, 30° friction, plate drive, servo), and times STEPS steps
 // after a warm-up for each thread count in THREADS (comma-separated, default "1,2"; a
 // single count lets perf stat measure one configuration). Prints steps/s, particle-steps/s and the
 // share of time in neighbour search, contact law, gather, integration and the servos.
+// The contacts effect takes its direct path where the processor has AVX2 (dem/
+// contact_direct.hpp); a fifth argument `batched` times the batched path instead.
 #include "bench_scene.hpp"
 #include "config/scene_config.hpp"
 #include "dem/contact_effect.hpp"
@@ -23,11 +25,17 @@ using namespace gouge;
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS] [batched]\n",
+                 argv[0]);
     return 1;
   }
   try {
     const int steps = argc > 3 ? std::atoi(argv[3]) : 3000;
+    if (argc > 5 && std::string(argv[5]) != "batched") {
+      std::fprintf(stderr, "bench-dem_shear: fifth argument '%s': expected 'batched'\n", argv[5]);
+      return 1;
+    }
+    const bool batched = argc > 5;
     std::vector<int> thread_counts;
     {
       std::istringstream list(argc > 4 ? argv[4] : "1,2");
@@ -48,9 +56,10 @@ int main(int argc, char** argv) {
       Scene scene = base;
       Simulation sim(scene, build_effects(cfg.shear.effects, stage_context(cfg, scene, "shear"),
                                           "[shear] effects"));
+      auto* contacts = sim.find<ContactEffect>();
+      contacts->use_direct_path(!batched);
       for (int k = 0; k < 300; ++k)
         sim.step(); // warm-up: lists built, caches filled
-      auto* contacts = sim.find<ContactEffect>();
       contacts->reset_timings();
       sim.reset_costs();
       const std::int64_t builds0 = contacts->neighbour_builds();
@@ -81,9 +90,10 @@ int main(int argc, char** argv) {
                       ? (" (speed-up " + std::to_string(rate / rate1).substr(0, 4) + ")").c_str()
                       : "");
       const auto& t = contacts->timings();
-      std::printf("  candidate pairs %zu, touching %lld, neighbour rebuilds %lld\n",
+      std::printf("  candidate pairs %zu, touching %lld, neighbour rebuilds %lld, %s path\n",
                   scene.contacts.size(), static_cast<long long>(touching),
-                  static_cast<long long>(contacts->neighbour_builds() - builds0));
+                  static_cast<long long>(contacts->neighbour_builds() - builds0),
+                  contacts->direct_path() ? "direct (AVX2)" : "batched");
       std::printf("  share: neighbour search %.1f%%, contact law %.1f%%, gather %.1f%%",
                   100 * t.neighbour_search / wall, 100 * t.contact_law / wall,
                   100 * t.gather / wall);

@@ -1,0 +1,56 @@
+// The direct path of the contacts effect: candidate pairs of the list taken four
+// consecutive ones at a time, their records and bodies read with whole-vector loads and
+// 4 × 4 transposes (no pair-by-pair staging), the batch of contact_batch_kernel.hpp filled
+// with every candidate, touching or not (no compaction), and the records written back the
+// same way. A pair that does not touch goes through the law too and leaves zeros: no
+// force, no history, and a +0 added to its particles' sums, which changes none of their
+// bits (a sum formed from +0 never is −0, and x + (+0) = x for every other x). So the
+// records and the sums are bit for bit those of the batched path, which stays the path
+// of plate contacts, of the list's tail and of processors without AVX2.
+#pragma once
+
+#include "core/scene.hpp"
+
+#include <cstdint>
+
+namespace gouge {
+
+/// Per particle, what the law reads of it, copied once per step: a partner's data in two
+/// adjacent cache lines instead of four scattered arrays. Ten doubles in this order (the
+/// direct path loads them as 4 + 4 + 2).
+struct ContactBody {
+  double x, y, z, radius; ///< m
+  double vx, vy, vz;      ///< m/s
+  double wx, wy, wz;      ///< rad/s
+  Vec3 velocity() const { return {vx, vy, vz}; }
+  Vec3 spin() const { return {wx, wy, wz}; }
+};
+static_assert(sizeof(ContactBody) == 10 * sizeof(double));
+
+/// A force and a torque on one body.
+struct ForceTorque {
+  Vec3 force = Vec3::Zero();  ///< N
+  Vec3 torque = Vec3::Zero(); ///< N m (zero for a plate)
+};
+
+/// What the direct path reads and writes (the contacts effect's own arrays).
+struct DirectContactArgs {
+  Contact* contacts;              ///< the list, sorted by (i, j)
+  const ContactBody* bodies;      ///< per particle
+  const double* normal_stiffness; ///< N/m, per candidate
+  ForceTorque* reactions;         ///< per particle i: −F and −arm_i n × F_t, summed
+  ForceTorque* actions;           ///< per particle j not deferred: F and the torque, summed
+  ForceTorque* results;           ///< per candidate, for a deferred j (and 0 when lost)
+  const std::uint8_t* deferred;   ///< per particle
+  double cell_x, cell_z;          ///< m, periodic lengths
+  double inverse_x, inverse_z;    ///< 1/m
+  double stiffness_ratio, tan_phi, dt;
+};
+
+/// The law on candidates k, k + 1, … four at a time, in list order, while four remain
+/// before k_end and none of the four is a plate contact; returns the first candidate left
+/// (the caller takes it, and the next three, through the batched path). Only call it where
+/// simd::supports(simd::Lanes::avx2).
+std::int32_t law_direct_avx2(const DirectContactArgs& a, std::int32_t k, std::int32_t k_end);
+
+} // namespace gouge

@@ -1,0 +1,192 @@
+// The direct path of the contacts effect (contact_direct.hpp). This file is compiled with
+// -mavx2 and without fused multiply-add (common/CMakeLists.txt), and only called when
+// simd::supports(simd::Lanes::avx2).
+#include "core/simd_lanes.hpp"
+#include "dem/contact_batch_kernel.hpp"
+#include "dem/contact_direct.hpp"
+
+#include <cstddef>
+
+namespace gouge {
+
+namespace {
+
+using L = simd::Avx2;
+using V = __m256d;
+using W = simd::V3<L>;
+
+static_assert(sizeof(Contact) == 8 * sizeof(double) && alignof(Contact) == 64);
+static_assert(offsetof(Contact, normal_force) == 8);
+
+/// Rows a, b, c, d (four doubles each) to columns: r0 = (a0, b0, c0, d0), … Its own
+/// inverse.
+[[gnu::always_inline]] inline void transpose(V a, V b, V c, V d, V& r0, V& r1, V& r2, V& r3) {
+  const V t0 = _mm256_unpacklo_pd(a, b); // a0 b0 a2 b2
+  const V t1 = _mm256_unpackhi_pd(a, b); // a1 b1 a3 b3
+  const V t2 = _mm256_unpacklo_pd(c, d); // c0 d0 c2 d2
+  const V t3 = _mm256_unpackhi_pd(c, d); // c1 d1 c3 d3
+  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+/// Four bodies, one per lane.
+struct Bodies {
+  V x, y, z, radius;
+  W velocity, spin;
+};
+
+[[gnu::always_inline]] inline Bodies load_bodies(const ContactBody* bodies, std::int32_t p0,
+                                                 std::int32_t p1, std::int32_t p2,
+                                                 std::int32_t p3) {
+  const double* q0 = &bodies[p0].x;
+  const double* q1 = &bodies[p1].x;
+  const double* q2 = &bodies[p2].x;
+  const double* q3 = &bodies[p3].x;
+  Bodies b;
+  transpose(_mm256_loadu_pd(q0), _mm256_loadu_pd(q1), _mm256_loadu_pd(q2), _mm256_loadu_pd(q3), b.x,
+            b.y, b.z, b.radius);
+  transpose(_mm256_loadu_pd(q0 + 4), _mm256_loadu_pd(q1 + 4), _mm256_loadu_pd(q2 + 4),
+            _mm256_loadu_pd(q3 + 4), b.velocity.x, b.velocity.y, b.velocity.z, b.spin.x);
+  const __m128d e0 = _mm_loadu_pd(q0 + 8), e1 = _mm_loadu_pd(q1 + 8);
+  const __m128d e2 = _mm_loadu_pd(q2 + 8), e3 = _mm_loadu_pd(q3 + 8);
+  b.spin.y = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpacklo_pd(e0, e1)),
+                                  _mm_unpacklo_pd(e2, e3), 1);
+  b.spin.z = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpackhi_pd(e0, e1)),
+                                  _mm_unpackhi_pd(e2, e3), 1);
+  return b;
+}
+
+} // namespace
+
+std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std::int32_t k_end) {
+  // A local copy: the compiler then knows that no store of the loop changes the pointers.
+  const DirectContactArgs a = args;
+  const V cell_x = L::splat(a.cell_x), cell_z = L::splat(a.cell_z);
+  const V inverse_x = L::splat(a.inverse_x), inverse_z = L::splat(a.inverse_z);
+  const V zero = L::zero();
+  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
+  constexpr int kCapacity = ContactBatch::capacity;
+  static_assert(kCapacity % 4 == 0);
+  // Three passes over up to eight groups of four candidates: the inputs into a batch,
+  // four lanes at a time; the law on the whole batch (its iterations are short and
+  // independent, so the processor overlaps their long sqrt and divide chains, which one
+  // long iteration per group would not let it do); the records and the sums.
+  ContactBatch batch;
+  alignas(32) double ij[kCapacity], touch[kCapacity];
+  std::int32_t is[kCapacity], js[kCapacity];
+  for (;;) {
+    const std::int32_t k0 = k;
+    int lanes = 0;
+    bool stopped = false; // at a plate contact or at the tail
+    while (lanes < kCapacity) {
+      if (k + 4 > k_end) {
+        stopped = true;
+        break;
+      }
+      Contact* const c = a.contacts + k;
+      const std::int32_t j0 = c[0].j, j1 = c[1].j, j2 = c[2].j, j3 = c[3].j;
+      if ((j0 | j1 | j2 | j3) < 0) { // a plate contact among the four
+        stopped = true;
+        break;
+      }
+      const std::int32_t i0 = c[0].i, i1 = c[1].i, i2 = c[2].i, i3 = c[3].i;
+
+      // The records: (i j, f_n, normal, F_t), two rows of four doubles each.
+      const double* const r0 = reinterpret_cast<const double*>(c);
+      V pair, old_fn, onx, ony, onz, osx, osy, osz;
+      transpose(_mm256_load_pd(r0), _mm256_load_pd(r0 + 8), _mm256_load_pd(r0 + 16),
+                _mm256_load_pd(r0 + 24), pair, old_fn, onx, ony);
+      transpose(_mm256_load_pd(r0 + 4), _mm256_load_pd(r0 + 12), _mm256_load_pd(r0 + 20),
+                _mm256_load_pd(r0 + 28), onz, osx, osy, osz);
+
+      // Kinematics as the batched path forms them (ContactEffect::law_on_range).
+      const Bodies bi = load_bodies(a.bodies, i0, i1, i2, i3);
+      const Bodies bj = load_bodies(a.bodies, j0, j1, j2, j3);
+      V dx = bj.x - bi.x, dz = bj.z - bi.z;
+      const V dy = bj.y - bi.y;
+      dx = dx - cell_x * _mm256_round_pd(dx * inverse_x, kRound);
+      dz = dz - cell_z * _mm256_round_pd(dz * inverse_z, kRound);
+      const V dist2 = (dx * dx + dy * dy) + dz * dz;
+      const V reach = bi.radius + bj.radius;
+      const V touching = _mm256_cmp_pd(dist2, reach * reach, _CMP_LT_OQ);
+
+      // A pair that touched and no longer does holds no result (rare).
+      const int lost = _mm256_movemask_pd(_mm256_andnot_pd(touching, L::greater(old_fn, zero)));
+      if (lost)
+        for (int l = 0; l < 4; ++l)
+          if (lost >> l & 1) a.results[k + l] = ForceTorque{};
+
+      const int l = lanes;
+      L::store(batch.dx + l, dx), L::store(batch.dy + l, dy), L::store(batch.dz + l, dz);
+      L::store(batch.dist2 + l, dist2);
+      L::store(batch.reach + l, reach);
+      L::store(batch.ri + l, bi.radius), L::store(batch.rj + l, bj.radius);
+      L::store(batch.kn + l, _mm256_loadu_pd(a.normal_stiffness + k));
+      const W dv = simd::sub(bj.velocity, bi.velocity);
+      L::store(batch.dvx + l, dv.x), L::store(batch.dvy + l, dv.y);
+      L::store(batch.dvz + l, dv.z);
+      L::store(batch.wix + l, bi.spin.x), L::store(batch.wiy + l, bi.spin.y);
+      L::store(batch.wiz + l, bi.spin.z);
+      L::store(batch.wjx + l, bj.spin.x), L::store(batch.wjy + l, bj.spin.y);
+      L::store(batch.wjz + l, bj.spin.z);
+      L::store(batch.onx + l, onx), L::store(batch.ony + l, ony), L::store(batch.onz + l, onz);
+      L::store(batch.osx + l, osx), L::store(batch.osy + l, osy), L::store(batch.osz + l, osz);
+      L::store(ij + l, pair);
+      L::store(touch + l, touching);
+      is[l] = i0, is[l + 1] = i1, is[l + 2] = i2, is[l + 3] = i3;
+      js[l] = j0, js[l + 1] = j1, js[l + 2] = j2, js[l + 3] = j3;
+      lanes += 4;
+      k += 4;
+    }
+    if (lanes == 0) return k;
+
+    batch.size = lanes;
+    batch.pad();
+    contact_batch_kernel::update<L>(batch, a.stiffness_ratio, a.tan_phi, a.dt);
+
+    // The records written back and the lanes that do not touch cleared, four at a time.
+    for (int l = 0; l < lanes; l += 4) {
+      const V keep = L::load(touch + l);
+      auto kept = [&](double* p) {
+        const V v = _mm256_and_pd(keep, L::load(p + l));
+        L::store(p + l, v);
+        return v;
+      };
+      double* const r0 = reinterpret_cast<double*>(a.contacts + k0 + l);
+      V w0, w1, w2, w3;
+      transpose(L::load(ij + l), kept(batch.fn), kept(batch.nx), kept(batch.ny), w0, w1, w2, w3);
+      _mm256_store_pd(r0, w0);
+      _mm256_store_pd(r0 + 8, w1);
+      _mm256_store_pd(r0 + 16, w2);
+      _mm256_store_pd(r0 + 24, w3);
+      transpose(kept(batch.nz), kept(batch.sx), kept(batch.sy), kept(batch.sz), w0, w1, w2, w3);
+      _mm256_store_pd(r0 + 4, w0);
+      _mm256_store_pd(r0 + 12, w1);
+      _mm256_store_pd(r0 + 20, w2);
+      _mm256_store_pd(r0 + 28, w3);
+      for (double* p : {batch.fx, batch.fy, batch.fz, batch.mix, batch.miy, batch.miz, batch.tjx,
+                        batch.tjy, batch.tjz})
+        kept(p);
+    }
+
+    // The sums per particle, lane by lane in list order, as the batched path's flush.
+    for (int l = 0; l < lanes; ++l) {
+      ForceTorque& reaction = a.reactions[is[l]];
+      const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
+      reaction.force -= force;
+      reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
+      const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
+      if (!a.deferred[js[l]]) {
+        ForceTorque& action = a.actions[js[l]];
+        action.force += force;
+        action.torque += torque;
+      } else
+        a.results[k0 + l] = {force, torque};
+    }
+    if (stopped) return k;
+  }
+}
+
+} // namespace gouge

@@ -1,0 +1,121 @@
+// The contacts effect's direct path (dem/contact_direct.hpp: four consecutive candidate
+// pairs read and written in place, the law on every candidate whether it touches or not)
+// against its batched path (pairs staged one at a time, the touching ones only): the
+// contact records, positions, velocities and spins must be the same bits after every
+// step, on one thread and on two, since the effect takes the direct path wherever the
+// processor has AVX2 and results may not depend on the machine.
+#include "core/parallel.hpp"
+#include "core/simd.hpp"
+#include "dem/contact_effect.hpp"
+#include "effects/simulation.hpp"
+#include "packings.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <gtest/gtest.h>
+#include <omp.h>
+#include <random>
+
+using namespace gouge;
+
+namespace {
+
+/// 17 × 16 × 16 = 4,352 spheres (above the default min_parallel_items, so that two threads
+/// really split the work) on a lattice of spacing 2r, radii spread by ±4% so that about
+/// half the neighbour pairs overlap, the plates pressed onto the end layers (plate
+/// contacts in the list), and random velocities and spins fast enough that contacts form
+/// and break within the run (about 0.02 r of relative motion per 100 steps).
+Scene agitated_lattice() {
+  const double r = 1e-4, E = 1e9;
+  Scene s = pfv::testing::cubic_lattice(17, 16, 16, r, 2 * r);
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto& P = s.particles;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    P.radius[p] = r * (1 + 0.04 * u(rng));
+    P.mass[p] = 2600.0 * 4.0 / 3.0 * M_PI * std::pow(P.radius[p], 3);
+    P.inertia[p] = 0.4 * P.mass[p] * P.radius[p] * P.radius[p];
+    P.velocity[p] = 0.5 * Vec3(u(rng), u(rng), u(rng));
+    P.angular_velocity[p] = 5000 * Vec3(u(rng), u(rng), u(rng));
+  }
+  s.plates[kBottom].position.y() += 0.03 * r;
+  s.plates[kTop].position.y() -= 0.03 * r;
+  // A tenth of sqrt(m / k_n) for the lightest sphere (k_n ≈ E r).
+  s.clock.dt = 0.1 * std::sqrt(P.mass[0] * 0.85 / (E * r));
+  return s;
+}
+
+ContactEffectParams law() {
+  ContactEffectParams p;
+  p.law = {1e9, 0.25, 0.5236};
+  return p;
+}
+
+struct ContactRun {
+  Scene scene;
+  std::unique_ptr<Simulation> sim;
+  ContactEffect* contacts = nullptr;
+};
+
+ContactRun make_run(const Scene& start, bool direct) {
+  ContactRun run{start, nullptr, nullptr};
+  auto effect = std::make_unique<ContactEffect>(law(), run.scene);
+  run.contacts = effect.get();
+  run.contacts->use_direct_path(direct);
+  std::vector<std::unique_ptr<Effect>> effects;
+  effects.push_back(std::move(effect));
+  run.sim = std::make_unique<Simulation>(run.scene, std::move(effects));
+  return run;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+} // namespace
+
+TEST(ContactDirectPath, MatchesTheBatchedPathBitForBitOnOneAndTwoThreads) {
+  if (!simd::supports(simd::Lanes::avx2)) GTEST_SKIP() << "no AVX2 on this processor";
+  const Scene start = agitated_lattice();
+  ASSERT_GE(static_cast<std::ptrdiff_t>(start.particles.size()), min_parallel_items());
+  const int threads_before = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    ContactRun direct = make_run(start, true), batched = make_run(start, false);
+    ASSERT_TRUE(direct.contacts->direct_path());
+    ASSERT_FALSE(batched.contacts->direct_path());
+    std::size_t touching_max = 0, lost = 0, plate_touching = 0;
+    for (int step = 0; step < 300; ++step) {
+      std::vector<bool> touched;
+      for (const Contact& c : direct.scene.contacts)
+        touched.push_back(c.touching());
+      direct.sim->step();
+      batched.sim->step();
+      const auto& D = direct.scene.particles;
+      const auto& B = batched.scene.particles;
+      ASSERT_TRUE(same_bits(direct.scene.contacts, batched.scene.contacts))
+          << threads << " threads, step " << step;
+      ASSERT_TRUE(same_bits(D.position, B.position)) << threads << " threads, step " << step;
+      ASSERT_TRUE(same_bits(D.velocity, B.velocity)) << threads << " threads, step " << step;
+      ASSERT_TRUE(same_bits(D.angular_velocity, B.angular_velocity))
+          << threads << " threads, step " << step;
+      // Coverage of the cases the two paths treat differently.
+      std::size_t touching = 0;
+      for (std::size_t k = 0; k < direct.scene.contacts.size(); ++k) {
+        const Contact& c = direct.scene.contacts[k];
+        touching += c.touching();
+        plate_touching += c.touching() && c.with_plate();
+        lost += k < touched.size() && touched[k] && !c.touching();
+      }
+      touching_max = std::max(touching_max, touching);
+    }
+    // The list holds pairs that do not touch, some pairs let go during the run (lists
+    // are rebuilt in between, so `lost` counts only those seen within one list), and
+    // plate contacts take the batched path inside a direct run.
+    EXPECT_LT(touching_max, direct.scene.contacts.size());
+    EXPECT_GT(lost, 0u);
+    EXPECT_GT(plate_touching, 0u);
+  }
+  omp_set_num_threads(threads_before);
+}
