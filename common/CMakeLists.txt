@@ -16,6 +16,7 @@ target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
 # The AVX2 and AVX-512 kernels (core/simd_lanes.hpp) are chosen at run time, so only their
 # own files may use those instructions; no FMA contraction, so their lanes round exactly as the SSE2 path's.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/dem/leapfrog_avx2.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
 # The direct contact path loads bodies at any 8-byte boundary: whole 32-byte loads, which

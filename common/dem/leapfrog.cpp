@@ -1,6 +1,9 @@
 #include "dem/leapfrog.hpp"
 #include "core/parallel.hpp"
+#include "core/simd.hpp"
+#include "dem/leapfrog_lanes.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace gouge {
@@ -20,31 +23,62 @@ Quat small_rotation(const Vec3& turn, double angle2) {
 }
 } // namespace
 
-void integrate_leapfrog(Scene& scene) {
+namespace {
+/// One particle's step (the scalar path).
+[[gnu::always_inline]] inline void integrate_one(Particles& P, const PeriodicCell& cell,
+                                                 const Vec3 plate_v[2], double dt,
+                                                 std::ptrdiff_t p) {
+  const int plate = Scene::plate_of_group(P.group[p]);
+  if (plate >= 0) {
+    P.velocity[p] = plate_v[plate];
+    P.angular_velocity[p].setZero();
+    P.position[p] = cell.wrap(P.position[p] + dt * P.velocity[p]);
+    return;
+  }
+  P.velocity[p] += (dt / P.mass[p]) * P.force[p];
+  P.position[p] = cell.wrap(P.position[p] + dt * P.velocity[p]);
+  Vec3& w = P.angular_velocity[p];
+  w += (dt / P.inertia[p]) * P.torque[p];
+  const Vec3 turn = dt * w;
+  P.rotation[p] += turn;
+  const double angle2 = turn.squaredNorm();
+  if (angle2 > 0) {
+    P.orientation[p] = (small_rotation(turn, angle2) * P.orientation[p]);
+    P.orientation[p].normalize();
+  }
+}
+} // namespace
+
+void integrate_leapfrog(Scene& scene, LeapfrogPath path) {
   auto& P = scene.particles;
   const double dt = scene.clock.dt;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
   const Vec3 plate_v[2] = {scene.plates[kBottom].velocity, scene.plates[kTop].velocity};
+  // Four consecutive particles at a time: where the processor has AVX2, four free ones
+  // that neither cross a periodic face nor turn far go through integrate_four_avx2 (the
+  // same bits), the others one by one.
+  static const bool avx2 = simd::supports(simd::Lanes::avx2);
+  const bool lanes = avx2 && path == LeapfrogPath::best;
+  const LeapfrogArrays arrays{P.group.data(),
+                              P.mass.data(),
+                              P.inertia.data(),
+                              P.force.data(),
+                              P.torque.data(),
+                              P.position.data(),
+                              P.velocity.data(),
+                              P.angular_velocity.data(),
+                              P.rotation.data(),
+                              P.orientation.data(),
+                              dt,
+                              scene.cell.size.x(),
+                              scene.cell.size.z()};
+  const std::ptrdiff_t groups = (n + 3) / 4;
 #pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-  for (std::ptrdiff_t p = 0; p < n; ++p) {
-    const int plate = Scene::plate_of_group(P.group[p]);
-    if (plate >= 0) {
-      P.velocity[p] = plate_v[plate];
-      P.angular_velocity[p].setZero();
-      P.position[p] = scene.cell.wrap(P.position[p] + dt * P.velocity[p]);
-      continue;
-    }
-    P.velocity[p] += (dt / P.mass[p]) * P.force[p];
-    P.position[p] = scene.cell.wrap(P.position[p] + dt * P.velocity[p]);
-    Vec3& w = P.angular_velocity[p];
-    w += (dt / P.inertia[p]) * P.torque[p];
-    const Vec3 turn = dt * w;
-    P.rotation[p] += turn;
-    const double angle2 = turn.squaredNorm();
-    if (angle2 > 0) {
-      P.orientation[p] = (small_rotation(turn, angle2) * P.orientation[p]);
-      P.orientation[p].normalize();
-    }
+  for (std::ptrdiff_t g = 0; g < groups; ++g) {
+    const std::ptrdiff_t p = 4 * g;
+    if (lanes && p + 4 <= n && integrate_four_avx2(arrays, p)) continue;
+    for (std::ptrdiff_t q = p; q < std::min(p + 4, n); ++q)
+      integrate_one(P, scene.cell, plate_v, dt, q);
   }
   for (auto& plate : scene.plates)
     plate.position += dt * plate.velocity;

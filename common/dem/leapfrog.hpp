@@ -8,7 +8,12 @@
 
 namespace gouge {
 
-void integrate_leapfrog(Scene& scene);
+/// Which code integrates: `best` takes four free particles at a time with AVX2 where the
+/// processor has it (leapfrog_lanes.hpp), `scalar` one particle at a time; both give the
+/// same bits (the scalar path is the tests' reference).
+enum class LeapfrogPath { best, scalar };
+
+void integrate_leapfrog(Scene& scene, LeapfrogPath path = LeapfrogPath::best);
 
 /// Adds the forces on glued particles to their plate (after all force effects ran),
 /// so plate.force is the total force the sample and fluid exert on the plate.

@@ -9,6 +9,7 @@
 #include "dem/contact_effect.hpp"
 #include "effects/simulation.hpp"
 #include "packings.hpp"
+#include "same_bits.hpp"
 
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +18,7 @@
 #include <random>
 
 using namespace gouge;
+using gouge::testing::same_bits;
 
 namespace {
 
@@ -66,11 +68,6 @@ ContactRun make_run(const Scene& start, bool direct) {
   effects.push_back(std::move(effect));
   run.sim = std::make_unique<Simulation>(run.scene, std::move(effects));
   return run;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 } // namespace
