@@ -17,6 +17,7 @@ using W = simd::V3<L>;
 
 static_assert(sizeof(Contact) == 8 * sizeof(double) && alignof(Contact) == 64);
 static_assert(offsetof(Contact, normal_force) == 8);
+static_assert(sizeof(ForceTorque) == 6 * sizeof(double));
 
 /// Rows a, b, c, d (four doubles each) to columns: r0 = (a0, b0, c0, d0), … Its own
 /// inverse.
@@ -58,6 +59,20 @@ struct Bodies {
   return b;
 }
 
+/// Four rows of six doubles: the first four of each from r0 … r3 (lanes' rows already
+/// transposed), the last two from the lanes of e and f.
+[[gnu::always_inline]] inline void store_rows(double (*rows)[8], V r0, V r1, V r2, V r3, V e, V f) {
+  const V lo = _mm256_unpacklo_pd(e, f), hi = _mm256_unpackhi_pd(e, f); // e0 f0 e2 f2, e1 f1 e3 f3
+  _mm256_store_pd(rows[0], r0);
+  _mm256_store_pd(rows[1], r1);
+  _mm256_store_pd(rows[2], r2);
+  _mm256_store_pd(rows[3], r3);
+  _mm_store_pd(rows[0] + 4, _mm256_castpd256_pd128(lo));
+  _mm_store_pd(rows[1] + 4, _mm256_castpd256_pd128(hi));
+  _mm_store_pd(rows[2] + 4, _mm256_extractf128_pd(lo, 1));
+  _mm_store_pd(rows[3] + 4, _mm256_extractf128_pd(hi, 1));
+}
+
 } // namespace
 
 std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std::int32_t k_end) {
@@ -75,6 +90,7 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
   // long iteration per group would not let it do); the records and the sums.
   ContactBatch batch;
   alignas(32) double ij[kCapacity], touch[kCapacity];
+  alignas(32) double on_i[kCapacity][8], on_j[kCapacity][8]; // rows of six, padded
   std::int32_t is[kCapacity], js[kCapacity];
   for (;;) {
     const std::int32_t k0 = k;
@@ -146,44 +162,46 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
     batch.pad();
     contact_batch_kernel::update<L>(batch, a.stiffness_ratio, a.tan_phi, a.dt);
 
-    // The records written back and the lanes that do not touch cleared, four at a time.
+    // The records written back, four at a time, the lanes that do not touch as zeros.
     for (int l = 0; l < lanes; l += 4) {
-      const V keep = L::load(touch + l);
-      auto kept = [&](double* p) {
-        const V v = _mm256_and_pd(keep, L::load(p + l));
-        L::store(p + l, v);
-        return v;
-      };
+      const V touching = L::load(touch + l);
+      auto keep = [&](const double* p) { return _mm256_and_pd(touching, L::load(p + l)); };
       double* const r0 = reinterpret_cast<double*>(a.contacts + k0 + l);
       V w0, w1, w2, w3;
-      transpose(L::load(ij + l), kept(batch.fn), kept(batch.nx), kept(batch.ny), w0, w1, w2, w3);
+      transpose(L::load(ij + l), keep(batch.fn), keep(batch.nx), keep(batch.ny), w0, w1, w2, w3);
       _mm256_store_pd(r0, w0);
       _mm256_store_pd(r0 + 8, w1);
       _mm256_store_pd(r0 + 16, w2);
       _mm256_store_pd(r0 + 24, w3);
-      transpose(kept(batch.nz), kept(batch.sx), kept(batch.sy), kept(batch.sz), w0, w1, w2, w3);
+      transpose(keep(batch.nz), keep(batch.sx), keep(batch.sy), keep(batch.sz), w0, w1, w2, w3);
       _mm256_store_pd(r0 + 4, w0);
       _mm256_store_pd(r0 + 12, w1);
       _mm256_store_pd(r0 + 20, w2);
       _mm256_store_pd(r0 + 28, w3);
-      for (double* p : {batch.fx, batch.fy, batch.fz, batch.mix, batch.miy, batch.miz, batch.tjx,
-                        batch.tjy, batch.tjz})
-        kept(p);
+      // What each lane adds to its particles, as rows laid out as a ForceTorque (force,
+      // then torque): −(F, arm_i n × F_t) on i and (F, torque) on j.
+      const V fx = keep(batch.fx), fy = keep(batch.fy), fz = keep(batch.fz);
+      transpose(fx, fy, fz, keep(batch.mix), w0, w1, w2, w3);
+      store_rows(on_i + l, w0, w1, w2, w3, keep(batch.miy), keep(batch.miz));
+      transpose(fx, fy, fz, keep(batch.tjx), w0, w1, w2, w3);
+      store_rows(on_j + l, w0, w1, w2, w3, keep(batch.tjy), keep(batch.tjz));
     }
 
-    // The sums per particle, lane by lane in list order, as the batched path's flush.
+    // The sums per particle, lane by lane in list order, as the batched path's flush (one
+    // subtraction or addition per component, the same as Vec3's).
     for (int l = 0; l < lanes; ++l) {
-      ForceTorque& reaction = a.reactions[is[l]];
-      const Vec3 force(batch.fx[l], batch.fy[l], batch.fz[l]);
-      reaction.force -= force;
-      reaction.torque -= Vec3(batch.mix[l], batch.miy[l], batch.miz[l]);
-      const Vec3 torque(batch.tjx[l], batch.tjy[l], batch.tjz[l]);
-      if (!a.deferred[js[l]]) {
-        ForceTorque& action = a.actions[js[l]];
-        action.force += force;
-        action.torque += torque;
-      } else
-        a.results[k0 + l] = {force, torque};
+      double* const reaction = a.reactions[is[l]].force.data();
+      _mm256_storeu_pd(reaction, _mm256_loadu_pd(reaction) - _mm256_load_pd(on_i[l]));
+      _mm_storeu_pd(reaction + 4, _mm_sub_pd(_mm_loadu_pd(reaction + 4), _mm_load_pd(on_i[l] + 4)));
+      double* const action =
+          a.deferred[js[l]] ? a.results[k0 + l].force.data() : a.actions[js[l]].force.data();
+      const V sum = a.deferred[js[l]] ? _mm256_load_pd(on_j[l])
+                                      : _mm256_loadu_pd(action) + _mm256_load_pd(on_j[l]);
+      const __m128d tail = a.deferred[js[l]]
+                               ? _mm_load_pd(on_j[l] + 4)
+                               : _mm_add_pd(_mm_loadu_pd(action + 4), _mm_load_pd(on_j[l] + 4));
+      _mm256_storeu_pd(action, sum);
+      _mm_storeu_pd(action + 4, tail);
     }
     if (stopped) return k;
   }
