@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t step0 = scene.clock.step;
-    const StageOutcome outcome = run_stage_loop(sim, series, ls, info, {row, done, status});
+    const StageOutcome outcome = run_stage_loop(sim, series, ls, info, {row, done, status, {}});
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = scene.clock.step - step0;
