@@ -287,24 +287,35 @@ void ContactEffect::sum_per_particle(Scene& scene) {
   // here from results_ (pairs that do not touch hold zero results, so they add nothing
   // and need no test; adding a +0 leaves a sum unchanged), for the others formed by
   // pass 1.
+  // The arrays as local pointers: Eigen's vector stores may alias anything, and the
+  // compiler would otherwise reload every member's data pointer after each of them.
+  Vec3* const forces = P.force.data();
+  Vec3* const torques = P.torque.data();
+  const ForceTorque* const reactions = reactions_.data();
+  const ForceTorque* const actions = actions_.data();
+  const ForceTorque* const results = results_.data();
+  const std::uint8_t* const deferred = deferred_.data();
+  const std::int32_t* const offsets = gather_offsets_.data();
+  const std::int32_t* const contributors = gather_contacts_.data();
 #pragma omp for schedule(static)
   for (std::ptrdiff_t j = 0; j < n; ++j) {
-    Vec3 f, t;
-    if (!deferred_[j]) {
-      f = actions_[j].force;
-      t = actions_[j].torque;
-    } else {
-      f = t = Vec3::Zero();
-      for (std::int32_t e = gather_offsets_[j]; e < gather_offsets_[j + 1]; ++e) {
-        const ForceTorque& r = results_[gather_contacts_[e]];
-        f += r.force;
-        t += r.torque;
-      }
+    Vec3& force = forces[j];
+    Vec3& torque = torques[j];
+    force += reactions[j].force;
+    torque += reactions[j].torque;
+    if (!deferred[j]) {
+      force += actions[j].force;
+      torque += actions[j].torque;
+      continue;
     }
-    P.force[j] += reactions_[j].force;
-    P.torque[j] += reactions_[j].torque;
-    P.force[j] += f;
-    P.torque[j] += t;
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::int32_t e = offsets[j]; e < offsets[j + 1]; ++e) {
+      const ForceTorque& r = results[contributors[e]];
+      f += r.force;
+      t += r.torque;
+    }
+    force += f;
+    torque += t;
   }
 }
 
