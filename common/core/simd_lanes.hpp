@@ -59,6 +59,18 @@ struct Avx2 {
   static V select(V mask, V a, V b) {
     return _mm256_or_pd(_mm256_and_pd(mask, a), _mm256_andnot_pd(mask, b));
   }
+  /// Rows a, b, c, d (four doubles each) to columns: r0 = (a0, b0, c0, d0), … Its own
+  /// inverse. For records of four doubles loaded whole (contacts, bodies, quaternions).
+  static void transpose(V a, V b, V c, V d, V& r0, V& r1, V& r2, V& r3) {
+    const V t0 = _mm256_unpacklo_pd(a, b); // a0 b0 a2 b2
+    const V t1 = _mm256_unpackhi_pd(a, b); // a1 b1 a3 b3
+    const V t2 = _mm256_unpacklo_pd(c, d); // c0 d0 c2 d2
+    const V t3 = _mm256_unpackhi_pd(c, d); // c1 d1 c3 d3
+    r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+    r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+    r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+    r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+  }
 };
 #endif
 

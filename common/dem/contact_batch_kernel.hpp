@@ -1,7 +1,7 @@
 // The body of update_contact_batch, written once for any lane width. Included only by
-// contact_batch.cpp (SSE2), contact_batch_avx2.cpp (AVX2) and contact_batch_avx512.cpp
-// (AVX-512), each with its own lane type declared in an anonymous namespace, so the
-// instantiations never merge at link time.
+// contact_batch.cpp (SSE2), contact_batch_avx2.cpp and contact_direct_avx2.cpp (AVX2) and
+// contact_batch_avx512.cpp (AVX-512), each with its own lane type declared in an
+// anonymous namespace, so the instantiations never merge at link time.
 #pragma once
 
 #include "core/simd_lanes.hpp"

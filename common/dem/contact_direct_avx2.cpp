@@ -19,19 +19,6 @@ static_assert(sizeof(Contact) == 8 * sizeof(double) && alignof(Contact) == 64);
 static_assert(offsetof(Contact, normal_force) == 8);
 static_assert(sizeof(ForceTorque) == 6 * sizeof(double));
 
-/// Rows a, b, c, d (four doubles each) to columns: r0 = (a0, b0, c0, d0), … Its own
-/// inverse.
-[[gnu::always_inline]] inline void transpose(V a, V b, V c, V d, V& r0, V& r1, V& r2, V& r3) {
-  const V t0 = _mm256_unpacklo_pd(a, b); // a0 b0 a2 b2
-  const V t1 = _mm256_unpackhi_pd(a, b); // a1 b1 a3 b3
-  const V t2 = _mm256_unpacklo_pd(c, d); // c0 d0 c2 d2
-  const V t3 = _mm256_unpackhi_pd(c, d); // c1 d1 c3 d3
-  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
-
 /// Four bodies, one per lane.
 struct Bodies {
   V x, y, z, radius;
@@ -46,10 +33,10 @@ struct Bodies {
   const double* q2 = &bodies[p2].x;
   const double* q3 = &bodies[p3].x;
   Bodies b;
-  transpose(_mm256_loadu_pd(q0), _mm256_loadu_pd(q1), _mm256_loadu_pd(q2), _mm256_loadu_pd(q3), b.x,
-            b.y, b.z, b.radius);
-  transpose(_mm256_loadu_pd(q0 + 4), _mm256_loadu_pd(q1 + 4), _mm256_loadu_pd(q2 + 4),
-            _mm256_loadu_pd(q3 + 4), b.velocity.x, b.velocity.y, b.velocity.z, b.spin.x);
+  L::transpose(_mm256_loadu_pd(q0), _mm256_loadu_pd(q1), _mm256_loadu_pd(q2), _mm256_loadu_pd(q3),
+               b.x, b.y, b.z, b.radius);
+  L::transpose(_mm256_loadu_pd(q0 + 4), _mm256_loadu_pd(q1 + 4), _mm256_loadu_pd(q2 + 4),
+               _mm256_loadu_pd(q3 + 4), b.velocity.x, b.velocity.y, b.velocity.z, b.spin.x);
   const __m128d e0 = _mm_loadu_pd(q0 + 8), e1 = _mm_loadu_pd(q1 + 8);
   const __m128d e2 = _mm_loadu_pd(q2 + 8), e3 = _mm_loadu_pd(q3 + 8);
   b.spin.y = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_unpacklo_pd(e0, e1)),
@@ -112,10 +99,10 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       // The records: (i j, f_n, normal, F_t), two rows of four doubles each.
       const double* const r0 = reinterpret_cast<const double*>(c);
       V pair, old_fn, onx, ony, onz, osx, osy, osz;
-      transpose(_mm256_load_pd(r0), _mm256_load_pd(r0 + 8), _mm256_load_pd(r0 + 16),
-                _mm256_load_pd(r0 + 24), pair, old_fn, onx, ony);
-      transpose(_mm256_load_pd(r0 + 4), _mm256_load_pd(r0 + 12), _mm256_load_pd(r0 + 20),
-                _mm256_load_pd(r0 + 28), onz, osx, osy, osz);
+      L::transpose(_mm256_load_pd(r0), _mm256_load_pd(r0 + 8), _mm256_load_pd(r0 + 16),
+                   _mm256_load_pd(r0 + 24), pair, old_fn, onx, ony);
+      L::transpose(_mm256_load_pd(r0 + 4), _mm256_load_pd(r0 + 12), _mm256_load_pd(r0 + 20),
+                   _mm256_load_pd(r0 + 28), onz, osx, osy, osz);
 
       // Kinematics as the batched path forms them (ContactEffect::law_on_range).
       const Bodies bi = load_bodies(a.bodies, i0, i1, i2, i3);
@@ -168,12 +155,12 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       auto keep = [&](const double* p) { return _mm256_and_pd(touching, L::load(p + l)); };
       double* const r0 = reinterpret_cast<double*>(a.contacts + k0 + l);
       V w0, w1, w2, w3;
-      transpose(L::load(ij + l), keep(batch.fn), keep(batch.nx), keep(batch.ny), w0, w1, w2, w3);
+      L::transpose(L::load(ij + l), keep(batch.fn), keep(batch.nx), keep(batch.ny), w0, w1, w2, w3);
       _mm256_store_pd(r0, w0);
       _mm256_store_pd(r0 + 8, w1);
       _mm256_store_pd(r0 + 16, w2);
       _mm256_store_pd(r0 + 24, w3);
-      transpose(keep(batch.nz), keep(batch.sx), keep(batch.sy), keep(batch.sz), w0, w1, w2, w3);
+      L::transpose(keep(batch.nz), keep(batch.sx), keep(batch.sy), keep(batch.sz), w0, w1, w2, w3);
       _mm256_store_pd(r0 + 4, w0);
       _mm256_store_pd(r0 + 12, w1);
       _mm256_store_pd(r0 + 20, w2);
@@ -181,9 +168,9 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       // What each lane adds to its particles, as rows laid out as a ForceTorque (force,
       // then torque): −(F, arm_i n × F_t) on i and (F, torque) on j.
       const V fx = keep(batch.fx), fy = keep(batch.fy), fz = keep(batch.fz);
-      transpose(fx, fy, fz, keep(batch.mix), w0, w1, w2, w3);
+      L::transpose(fx, fy, fz, keep(batch.mix), w0, w1, w2, w3);
       store_rows(on_i + l, w0, w1, w2, w3, keep(batch.miy), keep(batch.miz));
-      transpose(fx, fy, fz, keep(batch.tjx), w0, w1, w2, w3);
+      L::transpose(fx, fy, fz, keep(batch.tjx), w0, w1, w2, w3);
       store_rows(on_j + l, w0, w1, w2, w3, keep(batch.tjy), keep(batch.tjz));
     }
 

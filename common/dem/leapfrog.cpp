@@ -21,9 +21,7 @@ Quat small_rotation(const Vec3& turn, double angle2) {
   const double angle = std::sqrt(angle2);
   return Quat(Eigen::AngleAxisd(angle, turn / angle));
 }
-} // namespace
 
-namespace {
 /// One particle's step (the scalar path).
 [[gnu::always_inline]] inline void integrate_one(Particles& P, const PeriodicCell& cell,
                                                  const Vec3 plate_v[2], double dt,

@@ -1,16 +1,17 @@
 // The AVX2 path of the leapfrog update (leapfrog_lanes.hpp). This file is compiled with
 // -mavx2 and without fused multiply-add (common/CMakeLists.txt), and only called when
 // simd::supports(simd::Lanes::avx2).
+#include "core/simd_lanes.hpp"
 #include "dem/leapfrog_lanes.hpp"
 
-#include <immintrin.h>
 #include <limits>
 
 namespace gouge {
 
 namespace {
 
-using V = __m256d;
+using L = simd::Avx2;
+using V = L::V;
 
 static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double));
 
@@ -45,15 +46,6 @@ struct Packed3 {
   x = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(p.a, p.b, 0x4), p.c, 0x2), 0x6C);
   y = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(p.a, p.b, 0x9), p.c, 0x4), 0xB1);
   z = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(p.a, p.b, 0x2), p.c, 0x9), 0xC6);
-}
-/// Rows a, b, c, d (four doubles each) to columns, and back (its own inverse).
-[[gnu::always_inline]] inline void transpose(V a, V b, V c, V d, V& r0, V& r1, V& r2, V& r3) {
-  const V t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
-  const V t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
-  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
 }
 [[gnu::always_inline]] inline bool all(V mask) {
   return _mm256_movemask_pd(mask) == 0xF;
@@ -110,8 +102,8 @@ bool integrate_four_avx2(const LeapfrogArrays& a, std::ptrdiff_t p) {
   // The orientations (x y z w each) as components.
   double* const q = a.orientation[p].coeffs().data();
   V bx, by, bz, bw;
-  transpose(_mm256_loadu_pd(q), _mm256_loadu_pd(q + 4), _mm256_loadu_pd(q + 8),
-            _mm256_loadu_pd(q + 12), bx, by, bz, bw);
+  L::transpose(_mm256_loadu_pd(q), _mm256_loadu_pd(q + 4), _mm256_loadu_pd(q + 8),
+               _mm256_loadu_pd(q + 12), bx, by, bz, bw);
   // Eigen's SSE2 quaternion product a · b (Geometry_SIMD.h), term by term.
   const V rx = (aw * bx + ay * bz) - (az * by - ax * bw);
   const V ry = (aw * by + ay * bw) + (az * bx - ax * bz);
@@ -134,7 +126,7 @@ bool integrate_four_avx2(const LeapfrogArrays& a, std::ptrdiff_t p) {
   store3(a.angular_velocity + p, spin);
   store3(a.rotation + p, rotation);
   V o0, o1, o2, o3;
-  transpose(nx, ny, nz, nw, o0, o1, o2, o3);
+  L::transpose(nx, ny, nz, nw, o0, o1, o2, o3);
   _mm256_storeu_pd(q, o0);
   _mm256_storeu_pd(q + 4, o1);
   _mm256_storeu_pd(q + 8, o2);
