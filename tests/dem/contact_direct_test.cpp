@@ -82,11 +82,9 @@ TEST(ContactDirectPath, MatchesTheBatchedPathBitForBitOnOneAndTwoThreads) {
     ContactRun direct = make_run(start, true), batched = make_run(start, false);
     ASSERT_TRUE(direct.contacts->direct_path());
     ASSERT_FALSE(batched.contacts->direct_path());
-    std::size_t touching_max = 0, lost = 0, plate_touching = 0;
+    std::size_t apart = 0, lost = 0, plate_touching = 0;
     for (int step = 0; step < 300; ++step) {
-      std::vector<bool> touched;
-      for (const Contact& c : direct.scene.contacts)
-        touched.push_back(c.touching());
+      const std::vector<Contact> before = direct.scene.contacts;
       direct.sim->step();
       batched.sim->step();
       const auto& D = direct.scene.particles;
@@ -97,20 +95,19 @@ TEST(ContactDirectPath, MatchesTheBatchedPathBitForBitOnOneAndTwoThreads) {
       ASSERT_TRUE(same_bits(D.velocity, B.velocity)) << threads << " threads, step " << step;
       ASSERT_TRUE(same_bits(D.angular_velocity, B.angular_velocity))
           << threads << " threads, step " << step;
-      // Coverage of the cases the two paths treat differently.
-      std::size_t touching = 0;
+      // Coverage of the cases the two paths treat differently: candidates that do not
+      // touch, pairs that let go in this step (the same pair at the same place in the
+      // list before the step, so a rebuild in between does not count), plate contacts.
       for (std::size_t k = 0; k < direct.scene.contacts.size(); ++k) {
         const Contact& c = direct.scene.contacts[k];
-        touching += c.touching();
+        apart += !c.touching();
         plate_touching += c.touching() && c.with_plate();
-        lost += k < touched.size() && touched[k] && !c.touching();
+        lost += k < before.size() && before[k].i == c.i && before[k].j == c.j &&
+                before[k].touching() && !c.touching();
       }
-      touching_max = std::max(touching_max, touching);
     }
-    // The list holds pairs that do not touch, some pairs let go during the run (lists
-    // are rebuilt in between, so `lost` counts only those seen within one list), and
-    // plate contacts take the batched path inside a direct run.
-    EXPECT_LT(touching_max, direct.scene.contacts.size());
+    // Plate contacts take the batched path inside a direct run.
+    EXPECT_GT(apart, 0u);
     EXPECT_GT(lost, 0u);
     EXPECT_GT(plate_touching, 0u);
   }
