@@ -180,15 +180,16 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       double* const reaction = a.reactions[is[l]].force.data();
       _mm256_storeu_pd(reaction, _mm256_loadu_pd(reaction) - _mm256_load_pd(on_i[l]));
       _mm_storeu_pd(reaction + 4, _mm_sub_pd(_mm_loadu_pd(reaction + 4), _mm_load_pd(on_i[l] + 4)));
-      double* const action =
-          a.deferred[js[l]] ? a.results[k0 + l].force.data() : a.actions[js[l]].force.data();
-      const V sum = a.deferred[js[l]] ? _mm256_load_pd(on_j[l])
-                                      : _mm256_loadu_pd(action) + _mm256_load_pd(on_j[l]);
-      const __m128d tail = a.deferred[js[l]]
-                               ? _mm_load_pd(on_j[l] + 4)
-                               : _mm_add_pd(_mm_loadu_pd(action + 4), _mm_load_pd(on_j[l] + 4));
-      _mm256_storeu_pd(action, sum);
-      _mm_storeu_pd(action + 4, tail);
+      // A deferred partner's action goes to its contact's result, for pass 2.
+      if (a.deferred[js[l]]) {
+        double* const result = a.results[k0 + l].force.data();
+        _mm256_storeu_pd(result, _mm256_load_pd(on_j[l]));
+        _mm_storeu_pd(result + 4, _mm_load_pd(on_j[l] + 4));
+        continue;
+      }
+      double* const action = a.actions[js[l]].force.data();
+      _mm256_storeu_pd(action, _mm256_loadu_pd(action) + _mm256_load_pd(on_j[l]));
+      _mm_storeu_pd(action + 4, _mm_add_pd(_mm_loadu_pd(action + 4), _mm_load_pd(on_j[l] + 4)));
     }
     if (stopped) return k;
   }
