@@ -30,6 +30,8 @@ struct Sse2 {
   static V equal(V a, V b) { return _mm_cmpeq_pd(a, b); }
   static V not_equal(V a, V b) { return _mm_cmpneq_pd(a, b); }
   static V both(V a, V b) { return _mm_and_pd(a, b); }
+  /// True when some lane of mask is set.
+  static bool any(V mask) { return _mm_movemask_pd(mask) != 0; }
   static V negate(V mask) { return _mm_xor_pd(mask, _mm_castsi128_pd(_mm_set1_epi32(-1))); }
   /// mask ? a : b, lane by lane (mask all ones or all zeros).
   static V select(V mask, V a, V b) {
@@ -52,6 +54,8 @@ struct Avx2 {
   static V equal(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_EQ_OQ); }
   static V not_equal(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
   static V both(V a, V b) { return _mm256_and_pd(a, b); }
+  /// True when some lane of mask is set.
+  static bool any(V mask) { return _mm256_movemask_pd(mask) != 0; }
   static V negate(V mask) {
     return _mm256_xor_pd(mask, _mm256_castsi256_pd(_mm256_set1_epi32(-1)));
   }
@@ -95,6 +99,8 @@ struct Avx512 {
   static V equal(V a, V b) { return mask(_mm512_cmp_pd_mask(a, b, _CMP_EQ_OQ)); }
   static V not_equal(V a, V b) { return mask(_mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ)); }
   static V both(V a, V b) { return _mm512_and_pd(a, b); }
+  /// True when some lane of mask is set.
+  static bool any(V mask) { return _mm512_movepi64_mask(_mm512_castpd_si512(mask)) != 0; }
   static V negate(V mask) {
     return _mm512_xor_pd(mask, _mm512_castsi512_pd(_mm512_set1_epi32(-1)));
   }

@@ -35,6 +35,12 @@ struct ContactBatch {
   alignas(32) double fx[capacity], fy[capacity], fz[capacity];    ///< N, force on j
   alignas(32) double mix[capacity], miy[capacity], miz[capacity]; ///< arm_i · n × F_t
   alignas(32) double tjx[capacity], tjy[capacity], tjz[capacity]; ///< N m, torque on j
+  // Between the kernel's stages, per lane.
+  alignas(32) double overlap[capacity];                           ///< m, reach − |d|
+  alignas(32) double tux[capacity], tuy[capacity], tuz[capacity]; ///< N, F_t turned, unscaled
+  alignas(32) double before2[capacity], after2[capacity];         ///< N², |F_t|² before, after
+  alignas(32) double rescale[capacity];                           ///< √(before2 / after2)
+  alignas(32) double vtx[capacity], vty[capacity], vtz[capacity]; ///< m/s, tangential velocity
 
   /// Pads the batch with lanes that touch nothing (zero stored force, unit distance) up to
   /// a multiple of kLaneGroup.

@@ -31,43 +31,68 @@ template <class Lanes>
   const V zero = Lanes::zero(), one = Lanes::splat(1), half = Lanes::splat(0.5);
   const V half_dt = Lanes::splat(0.5 * dt), ratio = Lanes::splat(stiffness_ratio);
   const V step = Lanes::splat(dt), friction = Lanes::splat(tan_phi);
-  for (int l = 0; l < b.size; l += Lanes::width) {
-    // Kinematics, as ContactEffect::add_forces forms them.
+  // Four loops over the lanes, split at the square roots and divisions: each loop's
+  // iterations are short and independent, so the processor overlaps one group's long
+  // sqrt → div chain with the next groups' (one loop would stall on every chain, its
+  // iterations too long for the reorder window). The stages pass their values through the
+  // batch, stored and reloaded exactly.
+  constexpr int w = Lanes::width;
+  // 1. Distance, normal and overlap.
+  for (int l = 0; l < b.size; l += w) {
     const W d = load3(b.dx, b.dy, b.dz, l);
     const V dist = Lanes::sqrt(Lanes::load(b.dist2 + l));
-    const V overlap = Lanes::load(b.reach + l) - dist;
-    const W n = scale(one / dist, d);
+    Lanes::store(b.overlap + l, Lanes::load(b.reach + l) - dist);
+    store3(b.nx, b.ny, b.nz, l, scale(one / dist, d));
+  }
+  // 2. Kinematics, as ContactEffect::add_forces forms them, and rotate_shear_force up to
+  // its rescaling.
+  for (int l = 0; l < b.size; l += w) {
+    const W n = load3(b.nx, b.ny, b.nz, l);
+    const V overlap = Lanes::load(b.overlap + l);
     const V arm_i = Lanes::load(b.ri + l) - half * overlap;
     const V arm_j = Lanes::load(b.rj + l) - half * overlap;
     const W wi = load3(b.wix, b.wiy, b.wiz, l), wj = load3(b.wjx, b.wjy, b.wjz, l);
     const W rv =
         sub(load3(b.dvx, b.dvy, b.dvz, l), cross(add(scale(arm_j, wj), scale(arm_i, wi)), n));
     const W spin = add(wi, wj);
-
-    // rotate_shear_force, when the contact holds a shear force (only a pair that touched
-    // before does).
     const W old_shear = load3(b.osx, b.osy, b.osz, l);
-    const V before2 = dot(old_shear, old_shear);
     W s = sub(old_shear, cross(old_shear, cross(load3(b.onx, b.ony, b.onz, l), n)));
     s = sub(s, cross(s, scale(half_dt * dot(n, spin), n)));
     s = sub(s, scale(dot(s, n), n));
-    const V after2 = dot(s, s);
-    const V keep = Lanes::both(Lanes::not_equal(before2, zero), Lanes::greater(after2, zero));
-    const V rescale = Lanes::sqrt(before2 / after2);
+    Lanes::store(b.before2 + l, dot(old_shear, old_shear));
+    Lanes::store(b.after2 + l, dot(s, s));
+    store3(b.tux, b.tuy, b.tuz, l, s);
+    store3(b.vtx, b.vty, b.vtz, l, sub(rv, scale(dot(rv, n), n)));
+  }
+  // 3. The rescaling to the old magnitude, when the contact holds a shear force (only a
+  // pair that touched before does).
+  for (int l = 0; l < b.size; l += w)
+    Lanes::store(b.rescale + l,
+                 Lanes::sqrt(Lanes::load(b.before2 + l) / Lanes::load(b.after2 + l)));
+  // 4. Increment, normal force and Coulomb cap.
+  for (int l = 0; l < b.size; l += w) {
+    const W n = load3(b.nx, b.ny, b.nz, l);
+    const V overlap = Lanes::load(b.overlap + l);
+    const V rescale = Lanes::load(b.rescale + l);
+    const V keep = Lanes::both(Lanes::not_equal(Lanes::load(b.before2 + l), zero),
+                               Lanes::greater(Lanes::load(b.after2 + l), zero));
+    const W s = load3(b.tux, b.tuy, b.tuz, l);
     W shear = {Lanes::select(keep, rescale * s.x, zero), Lanes::select(keep, rescale * s.y, zero),
                Lanes::select(keep, rescale * s.z, zero)};
-
-    // Increment, normal force and Coulomb cap.
-    const W vt = sub(rv, scale(dot(rv, n), n));
     const V kn = Lanes::load(b.kn + l);
-    shear = sub(shear, scale((ratio * kn) * step, vt));
+    shear = sub(shear, scale((ratio * kn) * step, load3(b.vtx, b.vty, b.vtz, l)));
     const V fn = kn * overlap;
     const V cap = fn * friction;
+    // Few contacts slide (about 170 of 28,700 in the paper's steady shear), so the cap's
+    // square root and division are skipped where no lane slides: the same bits, as a lane
+    // that does not slide is scaled by exactly one.
     const V s2 = dot(shear, shear);
-    shear = scale(Lanes::select(Lanes::greater(s2, cap * cap), cap / Lanes::sqrt(s2), one), shear);
+    const V slides = Lanes::greater(s2, cap * cap);
+    if (Lanes::any(slides)) shear = scale(Lanes::select(slides, cap / Lanes::sqrt(s2), one), shear);
 
     const W moment = cross(n, shear);
-    store3(b.nx, b.ny, b.nz, l, n);
+    const V arm_i = Lanes::load(b.ri + l) - half * overlap;
+    const V arm_j = Lanes::load(b.rj + l) - half * overlap;
     Lanes::store(b.fn + l, fn);
     store3(b.sx, b.sy, b.sz, l, shear);
     store3(b.fx, b.fy, b.fz, l, add(scale(fn, n), shear));
