@@ -1,12 +1,14 @@
 // The direct path of the contacts effect: candidate pairs of the list taken four
-// consecutive ones at a time, their records and bodies read with whole-vector loads and
-// 4 × 4 transposes (no pair-by-pair staging), the batch of contact_batch_kernel.hpp filled
-// with every candidate, touching or not (no compaction), and the records written back the
-// same way. A pair that does not touch goes through the law too and leaves zeros: no
-// force, no history, and a +0 added to its particles' sums, which changes none of their
-// bits (a sum formed from +0 never is −0, and x + (+0) = x for every other x). So the
-// records and the sums are bit for bit those of the batched path, which stays the path
-// of plate contacts, of the list's tail and of processors without AVX2.
+// consecutive ones at a time and tested for touch from their spheres alone (centres and
+// radii read with whole-vector loads and a 4 × 4 transpose); the touching ones, about 70%,
+// gathered into the batch of contact_batch_kernel.hpp four at a time, their records and
+// bodies read the same way (no pair-by-pair staging), and their records written back the
+// same way. A pair that does not touch skips the law: it holds zeros already, or is
+// cleared when it touched at the last step (the batched path's rule), and the +0 it would
+// add to its particles' sums would change none of their bits (a sum formed from +0 never
+// is −0, and x + (+0) = x for every other x). So the records and the sums are bit for bit
+// those of the batched path, which stays the path of plate contacts, of the list's tail
+// and of processors without AVX2.
 #pragma once
 
 #include "core/scene.hpp"

@@ -5,6 +5,7 @@
 #include "dem/contact_batch_kernel.hpp"
 #include "dem/contact_direct.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
 namespace gouge {
@@ -60,30 +61,88 @@ struct Bodies {
   _mm_store_pd(rows[3] + 4, _mm256_extractf128_pd(hi, 1));
 }
 
+/// The centres and radii of four bodies, one per lane (the first four doubles of each).
+struct Spheres {
+  V x, y, z, radius;
+};
+
+[[gnu::always_inline]] inline Spheres load_spheres(const ContactBody* bodies, std::int32_t p0,
+                                                   std::int32_t p1, std::int32_t p2,
+                                                   std::int32_t p3) {
+  Spheres s;
+  L::transpose(_mm256_loadu_pd(&bodies[p0].x), _mm256_loadu_pd(&bodies[p1].x),
+               _mm256_loadu_pd(&bodies[p2].x), _mm256_loadu_pd(&bodies[p3].x), s.x, s.y, s.z,
+               s.radius);
+  return s;
+}
+
+/// Branch vector i → j (shortest image along x and z), its squared length and r_i + r_j,
+/// as ContactEffect::law_on_range forms them.
+struct Branch {
+  V dx, dy, dz, dist2, reach;
+};
+
+struct Cell {
+  V x, z, inverse_x, inverse_z;
+};
+
+[[gnu::always_inline]] inline Branch branch(V xi, V yi, V zi, V ri, V xj, V yj, V zj, V rj,
+                                            const Cell& cell) {
+  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
+  Branch b;
+  b.dx = xj - xi, b.dz = zj - zi;
+  b.dy = yj - yi;
+  b.dx = b.dx - cell.x * _mm256_round_pd(b.dx * cell.inverse_x, kRound);
+  b.dz = b.dz - cell.z * _mm256_round_pd(b.dz * cell.inverse_z, kRound);
+  b.dist2 = (b.dx * b.dx + b.dy * b.dy) + b.dz * b.dz;
+  b.reach = ri + rj;
+  return b;
+}
+
+/// For each touching mask of four lanes (bit t set when lane t touches), the touching
+/// lanes' numbers in order, and how many there are.
+struct Compaction {
+  alignas(16) std::int32_t lane[16][4];
+  std::int32_t count[16];
+};
+
+constexpr Compaction make_compaction() {
+  Compaction c{};
+  for (int mask = 0; mask < 16; ++mask) {
+    int n = 0;
+    for (int t = 0; t < 4; ++t)
+      if (mask >> t & 1) c.lane[mask][n++] = t;
+    c.count[mask] = n;
+  }
+  return c;
+}
+
+constexpr Compaction kCompaction = make_compaction();
+
 } // namespace
 
 std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std::int32_t k_end) {
   // A local copy: the compiler then knows that no store of the loop changes the pointers.
   const DirectContactArgs a = args;
-  const V cell_x = L::splat(a.cell_x), cell_z = L::splat(a.cell_z);
-  const V inverse_x = L::splat(a.inverse_x), inverse_z = L::splat(a.inverse_z);
+  const Cell cell{L::splat(a.cell_x), L::splat(a.cell_z), L::splat(a.inverse_x),
+                  L::splat(a.inverse_z)};
   const V zero = L::zero();
-  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
   constexpr int kCapacity = ContactBatch::capacity;
   static_assert(kCapacity % 4 == 0);
-  // Three passes over up to eight groups of four candidates: the inputs into a batch,
-  // four lanes at a time; the law on the whole batch (its iterations are short and
-  // independent, so the processor overlaps their long sqrt and divide chains, which one
-  // long iteration per group would not let it do); the records and the sums.
+  // Four passes over a batch of up to 32 touching candidates: which candidates touch,
+  // four at a time from the spheres alone (about 30% do not, and every later pass skips
+  // them); the inputs of those that do; the law on the whole batch (its loops are short
+  // and independent, so the processor overlaps the long sqrt and divide chains of several
+  // lanes); the records and the sums.
   ContactBatch batch;
-  alignas(32) double ij[kCapacity], touch[kCapacity];
+  alignas(16) std::int32_t kk[kCapacity];                    // per lane, its candidate
+  alignas(32) double ij[kCapacity];                          // per lane, the record's (i, j)
   alignas(32) double on_i[kCapacity][8], on_j[kCapacity][8]; // rows of six, padded
-  std::int32_t is[kCapacity], js[kCapacity];
+  const std::int32_t* const ijs = reinterpret_cast<const std::int32_t*>(ij);
   for (;;) {
-    const std::int32_t k0 = k;
     int lanes = 0;
     bool stopped = false; // at a plate contact or at the tail
-    while (lanes < kCapacity) {
+    while (lanes <= kCapacity - 4) {
       if (k + 4 > k_end) {
         stopped = true;
         break;
@@ -94,39 +153,57 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
         stopped = true;
         break;
       }
-      const std::int32_t i0 = c[0].i, i1 = c[1].i, i2 = c[2].i, i3 = c[3].i;
+      const Spheres si = load_spheres(a.bodies, c[0].i, c[1].i, c[2].i, c[3].i);
+      const Spheres sj = load_spheres(a.bodies, j0, j1, j2, j3);
+      const Branch d = branch(si.x, si.y, si.z, si.radius, sj.x, sj.y, sj.z, sj.radius, cell);
+      const int touching =
+          _mm256_movemask_pd(_mm256_cmp_pd(d.dist2, d.reach * d.reach, _CMP_LT_OQ));
+      // A pair that touched and no longer does is cleared (rare): no force, no history,
+      // no result. The others that do not touch already hold zeros.
+      const V old_fn =
+          _mm256_set_pd(c[3].normal_force, c[2].normal_force, c[1].normal_force, c[0].normal_force);
+      if (const int lost = _mm256_movemask_pd(L::greater(old_fn, zero)) & ~touching)
+        for (int t = 0; t < 4; ++t)
+          if (lost >> t & 1) {
+            c[t] = Contact{c[t].i, c[t].j};
+            a.results[k + t] = ForceTorque{};
+          }
+      _mm_storeu_si128(
+          reinterpret_cast<__m128i*>(kk + lanes),
+          _mm_add_epi32(_mm_set1_epi32(k), _mm_load_si128(reinterpret_cast<const __m128i*>(
+                                               kCompaction.lane[touching]))));
+      lanes += kCompaction.count[touching];
+      k += 4;
+    }
+    if (lanes == 0) return k; // stopped, nothing touching since the last batch
 
+    // The inputs, four touching candidates at a time; the last group is completed with
+    // copies of its last candidate, which the records and the sums leave out.
+    for (int l = lanes; l % 4; ++l)
+      kk[l] = kk[lanes - 1];
+    for (int l = 0; l < lanes; l += 4) {
+      const Contact* const c0 = a.contacts + kk[l];
+      const Contact* const c1 = a.contacts + kk[l + 1];
+      const Contact* const c2 = a.contacts + kk[l + 2];
+      const Contact* const c3 = a.contacts + kk[l + 3];
       // The records: (i j, f_n, normal, F_t), two rows of four doubles each.
-      const double* const r0 = reinterpret_cast<const double*>(c);
-      V pair, old_fn, onx, ony, onz, osx, osy, osz;
-      L::transpose(_mm256_load_pd(r0), _mm256_load_pd(r0 + 8), _mm256_load_pd(r0 + 16),
-                   _mm256_load_pd(r0 + 24), pair, old_fn, onx, ony);
-      L::transpose(_mm256_load_pd(r0 + 4), _mm256_load_pd(r0 + 12), _mm256_load_pd(r0 + 20),
-                   _mm256_load_pd(r0 + 28), onz, osx, osy, osz);
+      auto row = [](const Contact* c, int half) {
+        return _mm256_load_pd(reinterpret_cast<const double*>(c) + 4 * half);
+      };
+      V pair, old_fn, onx, ony, onz, osx, osy, osz; // old_fn: the law needs no old f_n
+      L::transpose(row(c0, 0), row(c1, 0), row(c2, 0), row(c3, 0), pair, old_fn, onx, ony);
+      L::transpose(row(c0, 1), row(c1, 1), row(c2, 1), row(c3, 1), onz, osx, osy, osz);
 
-      // Kinematics as the batched path forms them (ContactEffect::law_on_range).
-      const Bodies bi = load_bodies(a.bodies, i0, i1, i2, i3);
-      const Bodies bj = load_bodies(a.bodies, j0, j1, j2, j3);
-      V dx = bj.x - bi.x, dz = bj.z - bi.z;
-      const V dy = bj.y - bi.y;
-      dx = dx - cell_x * _mm256_round_pd(dx * inverse_x, kRound);
-      dz = dz - cell_z * _mm256_round_pd(dz * inverse_z, kRound);
-      const V dist2 = (dx * dx + dy * dy) + dz * dz;
-      const V reach = bi.radius + bj.radius;
-      const V touching = _mm256_cmp_pd(dist2, reach * reach, _CMP_LT_OQ);
-
-      // A pair that touched and no longer does holds no result (rare).
-      const int lost = _mm256_movemask_pd(_mm256_andnot_pd(touching, L::greater(old_fn, zero)));
-      if (lost)
-        for (int l = 0; l < 4; ++l)
-          if (lost >> l & 1) a.results[k + l] = ForceTorque{};
-
-      const int l = lanes;
-      L::store(batch.dx + l, dx), L::store(batch.dy + l, dy), L::store(batch.dz + l, dz);
-      L::store(batch.dist2 + l, dist2);
-      L::store(batch.reach + l, reach);
+      const Bodies bi = load_bodies(a.bodies, c0->i, c1->i, c2->i, c3->i);
+      const Bodies bj = load_bodies(a.bodies, c0->j, c1->j, c2->j, c3->j);
+      const Branch d = branch(bi.x, bi.y, bi.z, bi.radius, bj.x, bj.y, bj.z, bj.radius, cell);
+      L::store(batch.dx + l, d.dx), L::store(batch.dy + l, d.dy), L::store(batch.dz + l, d.dz);
+      L::store(batch.dist2 + l, d.dist2);
+      L::store(batch.reach + l, d.reach);
       L::store(batch.ri + l, bi.radius), L::store(batch.rj + l, bj.radius);
-      L::store(batch.kn + l, _mm256_loadu_pd(a.normal_stiffness + k));
+      L::store(batch.kn + l,
+               _mm256_set_pd(a.normal_stiffness[kk[l + 3]], a.normal_stiffness[kk[l + 2]],
+                             a.normal_stiffness[kk[l + 1]], a.normal_stiffness[kk[l]]));
       const W dv = simd::sub(bj.velocity, bi.velocity);
       L::store(batch.dvx + l, dv.x), L::store(batch.dvy + l, dv.y);
       L::store(batch.dvz + l, dv.z);
@@ -137,57 +214,49 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       L::store(batch.onx + l, onx), L::store(batch.ony + l, ony), L::store(batch.onz + l, onz);
       L::store(batch.osx + l, osx), L::store(batch.osy + l, osy), L::store(batch.osz + l, osz);
       L::store(ij + l, pair);
-      L::store(touch + l, touching);
-      is[l] = i0, is[l + 1] = i1, is[l + 2] = i2, is[l + 3] = i3;
-      js[l] = j0, js[l + 1] = j1, js[l + 2] = j2, js[l + 3] = j3;
-      lanes += 4;
-      k += 4;
     }
-    if (lanes == 0) return k;
 
     batch.size = lanes;
     batch.pad();
     contact_batch_kernel::update<L>(batch, a.stiffness_ratio, a.tan_phi, a.dt);
 
-    // The records written back, four at a time, the lanes that do not touch as zeros.
+    // The records written back, four lanes at a time (the last group may hold fewer).
     for (int l = 0; l < lanes; l += 4) {
-      const V touching = L::load(touch + l);
-      auto keep = [&](const double* p) { return _mm256_and_pd(touching, L::load(p + l)); };
-      double* const r0 = reinterpret_cast<double*>(a.contacts + k0 + l);
-      V w0, w1, w2, w3;
-      L::transpose(L::load(ij + l), keep(batch.fn), keep(batch.nx), keep(batch.ny), w0, w1, w2, w3);
-      _mm256_store_pd(r0, w0);
-      _mm256_store_pd(r0 + 8, w1);
-      _mm256_store_pd(r0 + 16, w2);
-      _mm256_store_pd(r0 + 24, w3);
-      L::transpose(keep(batch.nz), keep(batch.sx), keep(batch.sy), keep(batch.sz), w0, w1, w2, w3);
-      _mm256_store_pd(r0 + 4, w0);
-      _mm256_store_pd(r0 + 12, w1);
-      _mm256_store_pd(r0 + 20, w2);
-      _mm256_store_pd(r0 + 28, w3);
+      V w[4], u[4];
+      L::transpose(L::load(ij + l), L::load(batch.fn + l), L::load(batch.nx + l),
+                   L::load(batch.ny + l), w[0], w[1], w[2], w[3]);
+      L::transpose(L::load(batch.nz + l), L::load(batch.sx + l), L::load(batch.sy + l),
+                   L::load(batch.sz + l), u[0], u[1], u[2], u[3]);
+      for (int m = 0, n = std::min(4, lanes - l); m < n; ++m) {
+        double* const r = reinterpret_cast<double*>(a.contacts + kk[l + m]);
+        _mm256_store_pd(r, w[m]);
+        _mm256_store_pd(r + 4, u[m]);
+      }
       // What each lane adds to its particles, as rows laid out as a ForceTorque (force,
       // then torque): −(F, arm_i n × F_t) on i and (F, torque) on j.
-      const V fx = keep(batch.fx), fy = keep(batch.fy), fz = keep(batch.fz);
-      L::transpose(fx, fy, fz, keep(batch.mix), w0, w1, w2, w3);
-      store_rows(on_i + l, w0, w1, w2, w3, keep(batch.miy), keep(batch.miz));
-      L::transpose(fx, fy, fz, keep(batch.tjx), w0, w1, w2, w3);
-      store_rows(on_j + l, w0, w1, w2, w3, keep(batch.tjy), keep(batch.tjz));
+      const V fx = L::load(batch.fx + l), fy = L::load(batch.fy + l), fz = L::load(batch.fz + l);
+      L::transpose(fx, fy, fz, L::load(batch.mix + l), w[0], w[1], w[2], w[3]);
+      store_rows(on_i + l, w[0], w[1], w[2], w[3], L::load(batch.miy + l), L::load(batch.miz + l));
+      L::transpose(fx, fy, fz, L::load(batch.tjx + l), w[0], w[1], w[2], w[3]);
+      store_rows(on_j + l, w[0], w[1], w[2], w[3], L::load(batch.tjy + l), L::load(batch.tjz + l));
     }
 
     // The sums per particle, lane by lane in list order, as the batched path's flush (one
-    // subtraction or addition per component, the same as Vec3's).
+    // subtraction or addition per component, the same as Vec3's). A pair that does not
+    // touch would add +0, which changes no sum.
     for (int l = 0; l < lanes; ++l) {
-      double* const reaction = a.reactions[is[l]].force.data();
+      double* const reaction = a.reactions[ijs[2 * l]].force.data();
       _mm256_storeu_pd(reaction, _mm256_loadu_pd(reaction) - _mm256_load_pd(on_i[l]));
       _mm_storeu_pd(reaction + 4, _mm_sub_pd(_mm_loadu_pd(reaction + 4), _mm_load_pd(on_i[l] + 4)));
       // A deferred partner's action goes to its contact's result, for pass 2.
-      if (a.deferred[js[l]]) {
-        double* const result = a.results[k0 + l].force.data();
+      const std::int32_t j = ijs[2 * l + 1];
+      if (a.deferred[j]) {
+        double* const result = a.results[kk[l]].force.data();
         _mm256_storeu_pd(result, _mm256_load_pd(on_j[l]));
         _mm_storeu_pd(result + 4, _mm_load_pd(on_j[l] + 4));
         continue;
       }
-      double* const action = a.actions[js[l]].force.data();
+      double* const action = a.actions[j].force.data();
       _mm256_storeu_pd(action, _mm256_loadu_pd(action) + _mm256_load_pd(on_j[l]));
       _mm_storeu_pd(action + 4, _mm_add_pd(_mm_loadu_pd(action + 4), _mm_load_pd(on_j[l] + 4)));
     }
