@@ -49,6 +49,30 @@ struct DirectContactArgs {
   double stiffness_ratio, tan_phi, dt;
 };
 
+/// What the bodies' copy reads and writes: per particle its ContactBody, its two sums
+/// zeroed, and when `reference` is set its squared displacement since the list's build
+/// (NeighbourSearch::displacement2).
+struct BodyCopyArgs {
+  const Vec3* position;
+  const Vec3* velocity;
+  const Vec3* spin;
+  const double* radius;
+  const Vec3* reference; ///< positions at the list's build, or null for no check
+  ContactBody* bodies;
+  ForceTorque* reactions;
+  ForceTorque* actions;
+  double cell_x, cell_z;       ///< m, periodic lengths
+  double inverse_x, inverse_z; ///< 1/m
+};
+
+/// The bodies' copy of particles p, p + 1, … four at a time while four remain before end
+/// and one more after them before count (a group reads one double past its last
+/// particle's vectors); the two largest squared displacements seen join first ≥ second
+/// (NeighbourSearch::keep_two_largest). Returns the first particle left for the caller.
+/// Only call it where simd::supports(simd::Lanes::avx2).
+std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& a, std::ptrdiff_t p, std::ptrdiff_t end,
+                                std::ptrdiff_t count, double& first, double& second);
+
 /// The law on candidates k, k + 1, … four at a time, in list order, while four remain
 /// before k_end and none of the four is a plate contact; returns the first candidate left
 /// (the caller takes it, and the next three, through the batched path). Only call it where

@@ -4,6 +4,7 @@
 #include "core/simd_lanes.hpp"
 #include "dem/contact_batch_kernel.hpp"
 #include "dem/contact_direct.hpp"
+#include "dem/neighbour_search.hpp"
 
 #include <algorithm>
 #include <cstddef>
@@ -262,6 +263,66 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
     }
     if (stopped) return k;
   }
+}
+
+std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& args, std::ptrdiff_t p, std::ptrdiff_t end,
+                                std::ptrdiff_t count, double& first, double& second) {
+  const BodyCopyArgs a = args;
+  const Cell cell{L::splat(a.cell_x), L::splat(a.cell_z), L::splat(a.inverse_x),
+                  L::splat(a.inverse_z)};
+  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
+  const V zero = L::zero();
+  // The two largest per lane: the two largest of all are among them.
+  V first4 = zero, second4 = zero;
+  for (; p + 4 <= end && p + 4 < count; p += 4) {
+#pragma GCC unroll 4
+    for (int m = 0; m < 4; ++m) {
+      // Rows (x y z r)(vx vy vz wx)(wy wz): a vector's fourth double is the next
+      // particle's first, replaced.
+      double* const row = &a.bodies[p + m].x;
+      const double* const x = a.position[p + m].data();
+      const double* const v = a.velocity[p + m].data();
+      const double* const w = a.spin[p + m].data();
+      _mm256_storeu_pd(
+          row, _mm256_blend_pd(_mm256_loadu_pd(x), _mm256_broadcast_sd(a.radius + p + m), 0b1000));
+      _mm256_storeu_pd(row + 4,
+                       _mm256_blend_pd(_mm256_loadu_pd(v), _mm256_broadcast_sd(w), 0b1000));
+      _mm_storeu_pd(row + 8, _mm_loadu_pd(w + 1));
+    }
+    double* const sums_i = a.reactions[p].force.data();
+    double* const sums_j = a.actions[p].force.data();
+    // Written out: as a loop, GCC calls it a memset and emits a slow `rep stos`.
+    _mm256_storeu_pd(sums_i, zero), _mm256_storeu_pd(sums_i + 4, zero);
+    _mm256_storeu_pd(sums_i + 8, zero), _mm256_storeu_pd(sums_i + 12, zero);
+    _mm256_storeu_pd(sums_i + 16, zero), _mm256_storeu_pd(sums_i + 20, zero);
+    _mm256_storeu_pd(sums_j, zero), _mm256_storeu_pd(sums_j + 4, zero);
+    _mm256_storeu_pd(sums_j + 8, zero), _mm256_storeu_pd(sums_j + 12, zero);
+    _mm256_storeu_pd(sums_j + 16, zero), _mm256_storeu_pd(sums_j + 20, zero);
+    if (!a.reference) continue;
+    // The four displacements as NeighbourSearch::displacement2 forms them: the
+    // differences on the twelve packed coordinates, then x, y and z apart.
+    const double* const x = a.position[p].data();
+    const double* const b = a.reference[p].data();
+    const V d0 = _mm256_loadu_pd(x) - _mm256_loadu_pd(b);         // x0 y0 z0 x1
+    const V d1 = _mm256_loadu_pd(x + 4) - _mm256_loadu_pd(b + 4); // y1 z1 x2 y2
+    const V d2 = _mm256_loadu_pd(x + 8) - _mm256_loadu_pd(b + 8); // z2 x3 y3 z3
+    const V lo = _mm256_permute2f128_pd(d0, d2, 0x30);            // x0 y0 y3 z3
+    const V hi = _mm256_permute2f128_pd(d0, d2, 0x21);            // z0 x1 z2 x3
+    V dx = _mm256_blend_pd(_mm256_blend_pd(lo, d1, 0b0100), hi, 0b1010);
+    const V dy = _mm256_permute_pd(_mm256_blend_pd(lo, d1, 0b1001), 0b0101);
+    V dz = _mm256_blend_pd(_mm256_blend_pd(hi, d1, 0b0010), lo, 0b1000);
+    dx = dx - cell.x * _mm256_round_pd(dx * cell.inverse_x, kRound);
+    dz = dz - cell.z * _mm256_round_pd(dz * cell.inverse_z, kRound);
+    const V d = (dx * dx + dy * dy) + dz * dz;
+    second4 = _mm256_max_pd(second4, _mm256_min_pd(d, first4));
+    first4 = _mm256_max_pd(first4, d);
+  }
+  alignas(32) double lanes[8];
+  _mm256_store_pd(lanes, first4);
+  _mm256_store_pd(lanes + 4, second4);
+  for (double d : lanes)
+    NeighbourSearch::keep_two_largest(d, first, second);
+  return p;
 }
 
 } // namespace gouge

@@ -348,8 +348,28 @@ void ContactEffect::add_forces(Scene& scene) {
     {
       const int threads = omp_get_num_threads();
       double first = 0, second = 0; // squared displacements since the list's build
-#pragma omp for schedule(static) nowait
-      for (std::ptrdiff_t p = 0; p < n; ++p) {
+      // Each thread its own share of the particles, four at a time where the processor
+      // has AVX2 (the same values), the rest one by one. Which thread copies a particle
+      // changes nothing: the two largest displacements are merged across threads.
+      const int thread = omp_get_thread_num();
+      const std::ptrdiff_t end = n * (thread + 1) / threads;
+      std::ptrdiff_t p = n * thread / threads;
+      if (direct_) {
+        const BodyCopyArgs copy{P.position.data(),
+                                P.velocity.data(),
+                                P.angular_velocity.data(),
+                                P.radius.data(),
+                                check_list ? search_.reference_positions() : nullptr,
+                                bodies_.data(),
+                                reactions_.data(),
+                                actions_.data(),
+                                cell_size.x(),
+                                cell_size.z(),
+                                inverse_size.x(),
+                                inverse_size.z()};
+        p = copy_bodies_avx2(copy, p, end, n, first, second);
+      }
+      for (; p < end; ++p) {
         const Vec3& x = P.position[p];
         const Vec3 &v = P.velocity[p], &w = P.angular_velocity[p];
         bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], v.x(), v.y(), v.z(), w.x(), w.y(), w.z()};
@@ -359,7 +379,7 @@ void ContactEffect::add_forces(Scene& scene) {
           NeighbourSearch::keep_two_largest(search_.displacement2(p, x, inverse_size, cell_size),
                                             first, second);
       }
-      if (check_list) largest[omp_get_thread_num()] = {first, second};
+      if (check_list) largest[thread] = {first, second};
 #pragma omp barrier
 #pragma omp single
       {

@@ -45,6 +45,9 @@ public:
     dz -= size.z() * std::nearbyint(dz * inverse.z());
     return (dx * dx + dy * dy) + dz * dz;
   }
+  /// The positions at the list's build, per particle (for a caller that forms
+  /// displacement2 several particles at a time; valid while built_for holds).
+  const Vec3* reference_positions() const { return reference_positions_.data(); }
   /// Per-thread slots, zeroed, for the two largest squared displacements of each of
   /// `team` threads (the search's own scratch: valid until the next call).
   std::array<double, 2>* displacement_scratch(int team) const {

@@ -1,9 +1,11 @@
 // The contacts effect's direct path (dem/contact_direct.hpp: four consecutive candidate
-// pairs read and written in place, the law on every candidate whether it touches or not)
-// against its batched path (pairs staged one at a time, the touching ones only): the
+// pairs tested for touch at once, the touching ones gathered four at a time for the law,
+// the bodies copied four particles at a time with the list's displacement check) against
+// its batched path (pairs staged one at a time, particles copied one at a time): the
 // contact records, positions, velocities and spins must be the same bits after every
-// step, on one thread and on two, since the effect takes the direct path wherever the
-// processor has AVX2 and results may not depend on the machine.
+// step, and the list rebuilt at the same steps, on one thread and on two, since the
+// effect takes the direct path wherever the processor has AVX2 and results may not
+// depend on the machine.
 #include "core/parallel.hpp"
 #include "core/simd.hpp"
 #include "dem/contact_effect.hpp"
@@ -95,6 +97,10 @@ TEST(ContactDirectPath, MatchesTheBatchedPathBitForBitOnOneAndTwoThreads) {
       ASSERT_TRUE(same_bits(D.velocity, B.velocity)) << threads << " threads, step " << step;
       ASSERT_TRUE(same_bits(D.angular_velocity, B.angular_velocity))
           << threads << " threads, step " << step;
+      // The same displacements decide the rebuilds (a late one could miss a contact and
+      // still leave the bits equal for a while).
+      ASSERT_EQ(direct.contacts->neighbour_builds(), batched.contacts->neighbour_builds())
+          << threads << " threads, step " << step;
       // Coverage of the cases the two paths treat differently: candidates that do not
       // touch, pairs that let go in this step (the same pair at the same place in the
       // list before the step, so a rebuild in between does not count), plate contacts.
@@ -106,7 +112,9 @@ TEST(ContactDirectPath, MatchesTheBatchedPathBitForBitOnOneAndTwoThreads) {
                 before[k].touching() && !c.touching();
       }
     }
-    // Plate contacts take the batched path inside a direct run.
+    // Plate contacts take the batched path inside a direct run. Rebuilds after the first
+    // build, so that the displacement check decided something.
+    EXPECT_GT(direct.contacts->neighbour_builds(), 2);
     EXPECT_GT(apart, 0u);
     EXPECT_GT(lost, 0u);
     EXPECT_GT(plate_touching, 0u);
