@@ -48,18 +48,13 @@ struct Bodies {
   return b;
 }
 
-/// Four rows of six doubles: the first four of each from r0 … r3 (lanes' rows already
-/// transposed), the last two from the lanes of e and f.
-[[gnu::always_inline]] inline void store_rows(double (*rows)[8], V r0, V r1, V r2, V r3, V e, V f) {
+/// The last two doubles of four lanes' rows of six, from the lanes of e and f.
+[[gnu::always_inline]] inline void row_ends(V e, V f, __m128d ends[4]) {
   const V lo = _mm256_unpacklo_pd(e, f), hi = _mm256_unpackhi_pd(e, f); // e0 f0 e2 f2, e1 f1 e3 f3
-  _mm256_store_pd(rows[0], r0);
-  _mm256_store_pd(rows[1], r1);
-  _mm256_store_pd(rows[2], r2);
-  _mm256_store_pd(rows[3], r3);
-  _mm_store_pd(rows[0] + 4, _mm256_castpd256_pd128(lo));
-  _mm_store_pd(rows[1] + 4, _mm256_castpd256_pd128(hi));
-  _mm_store_pd(rows[2] + 4, _mm256_extractf128_pd(lo, 1));
-  _mm_store_pd(rows[3] + 4, _mm256_extractf128_pd(hi, 1));
+  ends[0] = _mm256_castpd256_pd128(lo);
+  ends[1] = _mm256_castpd256_pd128(hi);
+  ends[2] = _mm256_extractf128_pd(lo, 1);
+  ends[3] = _mm256_extractf128_pd(hi, 1);
 }
 
 /// The centres and radii of four bodies, one per lane (the first four doubles of each).
@@ -136,9 +131,8 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
   // and independent, so the processor overlaps the long sqrt and divide chains of several
   // lanes); the records and the sums.
   ContactBatch batch;
-  alignas(16) std::int32_t kk[kCapacity];                    // per lane, its candidate
-  alignas(32) double ij[kCapacity];                          // per lane, the record's (i, j)
-  alignas(32) double on_i[kCapacity][8], on_j[kCapacity][8]; // rows of six, padded
+  alignas(16) std::int32_t kk[kCapacity]; // per lane, its candidate
+  alignas(32) double ij[kCapacity];       // per lane, the record's (i, j)
   const std::int32_t* const ijs = reinterpret_cast<const std::int32_t*>(ij);
   for (;;) {
     int lanes = 0;
@@ -221,45 +215,47 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
     batch.pad();
     contact_batch_kernel::update<L>(batch, a.stiffness_ratio, a.tan_phi, a.dt);
 
-    // The records written back, four lanes at a time (the last group may hold fewer).
+    // The records written back and the sums per particle, four lanes at a time (the last
+    // group may hold fewer), lane by lane in list order as the batched path's flush (one
+    // subtraction or addition per component, the same as Vec3's). A pair that does not
+    // touch would add +0, which changes no sum.
     for (int l = 0; l < lanes; l += 4) {
       V w[4], u[4];
       L::transpose(L::load(ij + l), L::load(batch.fn + l), L::load(batch.nx + l),
                    L::load(batch.ny + l), w[0], w[1], w[2], w[3]);
       L::transpose(L::load(batch.nz + l), L::load(batch.sx + l), L::load(batch.sy + l),
                    L::load(batch.sz + l), u[0], u[1], u[2], u[3]);
-      for (int m = 0, n = std::min(4, lanes - l); m < n; ++m) {
-        double* const r = reinterpret_cast<double*>(a.contacts + kk[l + m]);
-        _mm256_store_pd(r, w[m]);
-        _mm256_store_pd(r + 4, u[m]);
-      }
       // What each lane adds to its particles, as rows laid out as a ForceTorque (force,
       // then torque): −(F, arm_i n × F_t) on i and (F, torque) on j.
       const V fx = L::load(batch.fx + l), fy = L::load(batch.fy + l), fz = L::load(batch.fz + l);
-      L::transpose(fx, fy, fz, L::load(batch.mix + l), w[0], w[1], w[2], w[3]);
-      store_rows(on_i + l, w[0], w[1], w[2], w[3], L::load(batch.miy + l), L::load(batch.miz + l));
-      L::transpose(fx, fy, fz, L::load(batch.tjx + l), w[0], w[1], w[2], w[3]);
-      store_rows(on_j + l, w[0], w[1], w[2], w[3], L::load(batch.tjy + l), L::load(batch.tjz + l));
-    }
-
-    // The sums per particle, lane by lane in list order, as the batched path's flush (one
-    // subtraction or addition per component, the same as Vec3's). A pair that does not
-    // touch would add +0, which changes no sum.
-    for (int l = 0; l < lanes; ++l) {
-      double* const reaction = a.reactions[ijs[2 * l]].force.data();
-      _mm256_storeu_pd(reaction, _mm256_loadu_pd(reaction) - _mm256_load_pd(on_i[l]));
-      _mm_storeu_pd(reaction + 4, _mm_sub_pd(_mm_loadu_pd(reaction + 4), _mm_load_pd(on_i[l] + 4)));
-      // A deferred partner's action goes to its contact's result, for pass 2.
-      const std::int32_t j = ijs[2 * l + 1];
-      if (a.deferred[j]) {
-        double* const result = a.results[kk[l]].force.data();
-        _mm256_storeu_pd(result, _mm256_load_pd(on_j[l]));
-        _mm_storeu_pd(result + 4, _mm_load_pd(on_j[l] + 4));
-        continue;
+      V on_i[4], on_j[4];
+      __m128d on_i_end[4], on_j_end[4];
+      L::transpose(fx, fy, fz, L::load(batch.mix + l), on_i[0], on_i[1], on_i[2], on_i[3]);
+      row_ends(L::load(batch.miy + l), L::load(batch.miz + l), on_i_end);
+      L::transpose(fx, fy, fz, L::load(batch.tjx + l), on_j[0], on_j[1], on_j[2], on_j[3]);
+      row_ends(L::load(batch.tjy + l), L::load(batch.tjz + l), on_j_end);
+      const int n = std::min(4, lanes - l);
+#pragma GCC unroll 4
+      for (int m = 0; m < 4; ++m) {
+        if (m == n) break;
+        double* const r = reinterpret_cast<double*>(a.contacts + kk[l + m]);
+        _mm256_store_pd(r, w[m]);
+        _mm256_store_pd(r + 4, u[m]);
+        double* const reaction = a.reactions[ijs[2 * (l + m)]].force.data();
+        _mm256_storeu_pd(reaction, _mm256_loadu_pd(reaction) - on_i[m]);
+        _mm_storeu_pd(reaction + 4, _mm_sub_pd(_mm_loadu_pd(reaction + 4), on_i_end[m]));
+        // A deferred partner's action goes to its contact's result, for pass 2.
+        const std::int32_t j = ijs[2 * (l + m) + 1];
+        if (a.deferred[j]) {
+          double* const result = a.results[kk[l + m]].force.data();
+          _mm256_storeu_pd(result, on_j[m]);
+          _mm_storeu_pd(result + 4, on_j_end[m]);
+          continue;
+        }
+        double* const action = a.actions[j].force.data();
+        _mm256_storeu_pd(action, _mm256_loadu_pd(action) + on_j[m]);
+        _mm_storeu_pd(action + 4, _mm_add_pd(_mm_loadu_pd(action + 4), on_j_end[m]));
       }
-      double* const action = a.actions[j].force.data();
-      _mm256_storeu_pd(action, _mm256_loadu_pd(action) + _mm256_load_pd(on_j[l]));
-      _mm_storeu_pd(action + 4, _mm_add_pd(_mm_loadu_pd(action + 4), _mm_load_pd(on_j[l] + 4)));
     }
     if (stopped) return k;
   }
