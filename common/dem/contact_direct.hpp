@@ -73,6 +73,22 @@ struct BodyCopyArgs {
 std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& a, std::ptrdiff_t p, std::ptrdiff_t end,
                                 std::ptrdiff_t count, double& first, double& second);
 
+/// What pass 2 reads and writes for the particles it takes four at a time.
+struct ParticleSumArgs {
+  Vec3* force;                  ///< N, per particle
+  Vec3* torque;                 ///< N m, per particle
+  const ForceTorque* reactions; ///< per particle, pass 1's sums on it as i
+  const ForceTorque* actions;   ///< per particle, pass 1's sums on it as j
+  const std::uint8_t* deferred; ///< per particle: its actions are in the results instead
+};
+
+/// Pass 2 for particles p, p + 1, … four at a time while four remain before end and none
+/// of them is deferred: force += reaction's force, then += action's force (the torque
+/// alike), component by component as Vec3's +=. Returns the first particle left for the
+/// caller (a deferred one among the next four, or the tail). Only call it where
+/// simd::supports(simd::Lanes::avx2).
+std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& a, std::ptrdiff_t p, std::ptrdiff_t end);
+
 /// The law on candidates k, k + 1, … four at a time, in list order, while four remain
 /// before k_end and none of the four is a plate contact; returns the first candidate left
 /// (the caller takes it, and the next three, through the batched path). Only call it where

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 
 namespace gouge {
 
@@ -115,7 +116,60 @@ constexpr Compaction make_compaction() {
 
 constexpr Compaction kCompaction = make_compaction();
 
+/// Four particles' forces and torques, each packed as twelve doubles in three vectors.
+struct PackedRows {
+  V f0, f1, f2, t0, t1, t2;
+};
+
+/// Four particles' rows of six (force, torque), 24 doubles from `rows`, split into their
+/// forces and torques packed as Vec3 arrays are.
+[[gnu::always_inline]] inline PackedRows split_rows(const double* rows) {
+  const V r0 = _mm256_loadu_pd(rows), r1 = _mm256_loadu_pd(rows + 4);
+  const V r2 = _mm256_loadu_pd(rows + 8), r3 = _mm256_loadu_pd(rows + 12);
+  const V r4 = _mm256_loadu_pd(rows + 16), r5 = _mm256_loadu_pd(rows + 20);
+  const __m128d lo1 = _mm256_castpd256_pd128(r1), lo2 = _mm256_castpd256_pd128(r2);
+  const __m128d lo3 = _mm256_castpd256_pd128(r3), lo4 = _mm256_castpd256_pd128(r4);
+  const __m128d lo5 = _mm256_castpd256_pd128(r5);
+  const __m128d hi0 = _mm256_extractf128_pd(r0, 1), hi1 = _mm256_extractf128_pd(r1, 1);
+  const __m128d hi2 = _mm256_extractf128_pd(r2, 1), hi3 = _mm256_extractf128_pd(r3, 1);
+  const __m128d hi4 = _mm256_extractf128_pd(r4, 1);
+  auto join = [](__m128d a, __m128d b) {
+    return _mm256_insertf128_pd(_mm256_castpd128_pd256(a), b, 1);
+  };
+  PackedRows p;
+  // Forces: doubles 0 1 2 6 | 7 8 12 13 | 14 18 19 20 of the 24.
+  p.f0 = _mm256_blend_pd(r0, _mm256_permute_pd(r1, 0b0000), 0b1000);
+  p.f1 = join(_mm_shuffle_pd(hi1, lo2, 0b01), lo3);
+  p.f2 = join(_mm_unpacklo_pd(hi3, hi4), _mm_shuffle_pd(hi4, lo5, 0b01));
+  // Torques: doubles 3 4 5 9 | 10 11 15 16 | 17 21 22 23.
+  p.t0 = join(_mm_shuffle_pd(hi0, lo1, 0b01), _mm_unpackhi_pd(lo1, lo2));
+  p.t1 = join(hi2, _mm_shuffle_pd(hi3, lo4, 0b01));
+  p.t2 = _mm256_blend_pd(r5, _mm256_permute_pd(r4, 0b0001), 0b0001);
+  return p;
+}
+
 } // namespace
+
+std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& args, std::ptrdiff_t p,
+                                  std::ptrdiff_t end) {
+  const ParticleSumArgs a = args;
+  for (; p + 4 <= end; p += 4) {
+    std::uint32_t deferred;
+    std::memcpy(&deferred, a.deferred + p, sizeof deferred);
+    if (deferred) break;
+    const PackedRows r = split_rows(a.reactions[p].force.data());
+    const PackedRows q = split_rows(a.actions[p].force.data());
+    double* const f = a.force[p].data();
+    double* const t = a.torque[p].data();
+    _mm256_storeu_pd(f, (_mm256_loadu_pd(f) + r.f0) + q.f0);
+    _mm256_storeu_pd(f + 4, (_mm256_loadu_pd(f + 4) + r.f1) + q.f1);
+    _mm256_storeu_pd(f + 8, (_mm256_loadu_pd(f + 8) + r.f2) + q.f2);
+    _mm256_storeu_pd(t, (_mm256_loadu_pd(t) + r.t0) + q.t0);
+    _mm256_storeu_pd(t + 4, (_mm256_loadu_pd(t + 4) + r.t1) + q.t1);
+    _mm256_storeu_pd(t + 8, (_mm256_loadu_pd(t + 8) + r.t2) + q.t2);
+  }
+  return p;
+}
 
 std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std::int32_t k_end) {
   // A local copy: the compiler then knows that no store of the loop changes the pointers.

@@ -297,8 +297,13 @@ void ContactEffect::sum_per_particle(Scene& scene) {
   const std::uint8_t* const deferred = deferred_.data();
   const std::int32_t* const offsets = gather_offsets_.data();
   const std::int32_t* const contributors = gather_contacts_.data();
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t j = 0; j < n; ++j) {
+  // Each thread its own share (which thread sums a particle changes nothing), four
+  // particles at a time where the processor has AVX2 and none of them is deferred.
+  const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
+  const std::ptrdiff_t end = n * (thread + 1) / threads;
+  const ParticleSumArgs four{forces, torques, reactions, actions, deferred};
+  for (std::ptrdiff_t j = n * thread / threads; j < end; ++j) {
+    if (direct_ && (j = sum_particles_avx2(four, j, end)) == end) break;
     Vec3& force = forces[j];
     Vec3& torque = torques[j];
     force += reactions[j].force;
@@ -317,6 +322,7 @@ void ContactEffect::sum_per_particle(Scene& scene) {
     force += f;
     torque += t;
   }
+#pragma omp barrier
 }
 
 void ContactEffect::add_forces(Scene& scene) {

@@ -1,7 +1,7 @@
 // The contacts effect's direct path (dem/contact_direct.hpp: four consecutive candidate
 // pairs tested for touch at once, the touching ones gathered four at a time for the law,
-// the bodies copied four particles at a time with the list's displacement check) against
-// its batched path (pairs staged one at a time, particles copied one at a time): the
+// the bodies copied and the sums gathered four particles at a time) against its batched
+// path (pairs staged one at a time, particles copied and summed one at a time): the
 // contact records, positions, velocities and spins must be the same bits after every
 // step, and the list rebuilt at the same steps, on one thread and on two, since the
 // effect takes the direct path wherever the processor has AVX2 and results may not
