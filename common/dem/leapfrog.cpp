@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <emmintrin.h>
 
 namespace gouge {
 
@@ -84,11 +85,27 @@ void integrate_leapfrog(Scene& scene, LeapfrogPath path) {
 
 void collect_glued_forces(Scene& scene) {
   const auto& P = scene.particles;
+  const std::size_t n = P.size();
+  const int* const group = P.group.data();
   Vec3 sum[2] = {Vec3::Zero(), Vec3::Zero()};
-  for (std::size_t p = 0; p < P.size(); ++p) {
-    const int plate = Scene::plate_of_group(P.group[p]);
+  auto add = [&](std::size_t p) {
+    const int plate = Scene::plate_of_group(group[p]);
     if (plate >= 0) sum[plate] += P.force[p];
+  };
+  // Serial (the sums keep particle order), so the free particles' groups are skipped
+  // eight at a time: most particles are free, the glued ones in a few runs.
+  std::size_t p = 0;
+  static_assert(static_cast<int>(Group::Free) == 0);
+  for (; p + 8 <= n; p += 8) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(group + p));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(group + p + 4));
+    if (_mm_movemask_epi8(_mm_cmpeq_epi32(_mm_or_si128(a, b), _mm_setzero_si128())) == 0xFFFF)
+      continue;
+    for (std::size_t q = p; q < p + 8; ++q)
+      add(q);
   }
+  for (; p < n; ++p)
+    add(p);
   // The glued particle's force is what acts on the plate through it.
   scene.plates[kBottom].force += sum[kBottom];
   scene.plates[kTop].force += sum[kTop];

@@ -4,7 +4,8 @@
 // wherever the processor has it and results may not depend on the machine. The particles
 // mix every case the AVX2 path must hand back to the scalar one (glued particles, periodic
 // crossings, turns past the series' range) with the ordinary ones it takes, and include
-// particles that do not turn at all (their orientation must stay as it is).
+// particles that do not turn at all (their orientation must stay as it is). Also the
+// glued particles' forces collected for their plates.
 #include "core/simd.hpp"
 #include "dem/leapfrog.hpp"
 #include "same_bits.hpp"
@@ -81,4 +82,33 @@ TEST(LeapfrogLanes, MatchTheScalarUpdateBitForBit) {
     EXPECT_EQ(std::memcmp(lanes.particles.orientation[p].coeffs().data(),
                           start.particles.orientation[p].coeffs().data(), sizeof(Quat)),
               0);
+}
+
+// collect_glued_forces skips free particles eight at a time: the plates must still get
+// every glued particle's force, summed in particle order (the same bits as a plain loop
+// over all particles), whatever the glued ones' places: runs of them, lone ones at the
+// edges of a block of eight, and in the tail past the last full block.
+TEST(GluedForces, EveryGluedParticleInParticleOrder) {
+  Scene s = mixed_particles(1003); // 125 blocks of eight and a tail of three
+  auto& P = s.particles;
+  std::fill(P.group.begin(), P.group.end(), static_cast<int>(Group::Free));
+  for (std::size_t p : {0ul, 7ul, 8ul, 15ul, 100ul, 1001ul, 1002ul})
+    P.group[p] = static_cast<int>(Group::BottomPlate);
+  for (std::size_t p = 500; p < 540; ++p)
+    P.group[p] = static_cast<int>(p % 3 ? Group::TopPlate : Group::BottomPlate);
+  P.group[999] = static_cast<int>(Group::TopPlate);
+  const Vec3 start[2] = {Vec3(1, 2, 3), Vec3(-4, 5, -6)};
+  s.plates[kBottom].force = start[kBottom];
+  s.plates[kTop].force = start[kTop];
+  collect_glued_forces(s);
+  Vec3 expected[2] = {start[kBottom], start[kTop]};
+  Vec3 sum[2] = {Vec3::Zero(), Vec3::Zero()};
+  for (std::size_t p = 0; p < P.size(); ++p)
+    if (const int plate = Scene::plate_of_group(P.group[p]); plate >= 0) sum[plate] += P.force[p];
+  expected[kBottom] += sum[kBottom];
+  expected[kTop] += sum[kTop];
+  for (int k : {kBottom, kTop})
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(std::memcmp(&s.plates[k].force[c], &expected[k][c], sizeof(double)), 0)
+          << "plate " << k << " component " << c;
 }
