@@ -322,7 +322,6 @@ void ContactEffect::sum_per_particle(Scene& scene) {
     force += f;
     torque += t;
   }
-#pragma omp barrier
 }
 
 void ContactEffect::add_forces(Scene& scene) {
@@ -386,14 +385,19 @@ void ContactEffect::add_forces(Scene& scene) {
                                             first, second);
       }
       if (check_list) largest[thread] = {first, second};
+      // Read before the barrier: past it, the planning thread may change it.
+      const bool plan = deferred_team_ != threads;
 #pragma omp barrier
+      // The deferred particles for the team that actually runs (after each rebuild).
+      if (plan) {
 #pragma omp single
-      {
-        // The deferred particles for the team that actually runs (after each rebuild).
-        if (deferred_team_ != threads) plan_deferred(threads);
-        if (check_list) rebuild_needed = search_.exceeds_skin(largest, threads, scene);
+        plan_deferred(threads);
       }
-      if (!rebuild_needed) {
+      // Every thread takes the same decision from the same displacements, which saves a
+      // barrier per step.
+      const bool rebuild = check_list && search_.exceeds_skin(largest, threads, scene);
+      if (thread == 0) rebuild_needed = rebuild;
+      if (!rebuild) {
         law_on_range(scene, range_start(omp_get_thread_num(), threads),
                      range_start(omp_get_thread_num() + 1, threads));
 #pragma omp barrier

@@ -86,8 +86,8 @@ private:
   /// Pass 1 on the particles [i_begin, i_end) and their own contacts (called by each
   /// thread of add_forces' region on its range, deferred_ planned for that team).
   void law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end);
-  /// Pass 2, called by every thread of add_forces' region: each sums its own share of the
-  /// particles, then waits for the others.
+  /// Pass 2, called by every thread of add_forces' region, the last thing in it: each sums
+  /// its own share of the particles (no barrier of its own: the region's end is one).
   void sum_per_particle(Scene& scene);
   /// First particle of thread t's range of pass 1 among threads (t = threads gives n).
   std::ptrdiff_t range_start(int t, int threads) const;
