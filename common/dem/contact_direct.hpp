@@ -8,7 +8,8 @@
 // add to its particles' sums would change none of their bits (a sum formed from +0 never
 // is −0, and x + (+0) = x for every other x). So the records and the sums are bit for bit
 // those of the batched path, which stays the path of plate contacts, of the list's tail
-// and of processors without AVX2.
+// and of processors without AVX2. The effect's two passes over the particles, the bodies'
+// copy before the law and the sums after it, go four particles at a time here too.
 #pragma once
 
 #include "core/scene.hpp"
