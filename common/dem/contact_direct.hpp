@@ -81,11 +81,13 @@ struct ParticleSumArgs {
   const ForceTorque* reactions; ///< per particle, pass 1's sums on it as i
   const ForceTorque* actions;   ///< per particle, pass 1's sums on it as j
   const std::uint8_t* deferred; ///< per particle: its actions are in the results instead
+  bool set;                     ///< the forces and torques are set, not added to
 };
 
 /// Pass 2 for particles p, p + 1, … four at a time while four remain before end and none
 /// of them is deferred: force += reaction's force, then += action's force (the torque
-/// alike), component by component as Vec3's +=. Returns the first particle left for the
+/// alike), component by component as Vec3's += (with `set`, force = reaction's force +
+/// action's force: ContactEffect::set_forces). Returns the first particle left for the
 /// caller (a deferred one among the next four, or the tail). Only call it where
 /// simd::supports(simd::Lanes::avx2).
 std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& a, std::ptrdiff_t p, std::ptrdiff_t end);

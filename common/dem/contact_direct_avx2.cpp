@@ -161,6 +161,15 @@ std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& args, std::ptrdiff_t p,
     const PackedRows q = split_rows(a.actions[p].force.data());
     double* const f = a.force[p].data();
     double* const t = a.torque[p].data();
+    if (a.set) {
+      _mm256_storeu_pd(f, r.f0 + q.f0);
+      _mm256_storeu_pd(f + 4, r.f1 + q.f1);
+      _mm256_storeu_pd(f + 8, r.f2 + q.f2);
+      _mm256_storeu_pd(t, r.t0 + q.t0);
+      _mm256_storeu_pd(t + 4, r.t1 + q.t1);
+      _mm256_storeu_pd(t + 8, r.t2 + q.t2);
+      continue;
+    }
     _mm256_storeu_pd(f, (_mm256_loadu_pd(f) + r.f0) + q.f0);
     _mm256_storeu_pd(f + 4, (_mm256_loadu_pd(f + 4) + r.f1) + q.f1);
     _mm256_storeu_pd(f + 8, (_mm256_loadu_pd(f + 8) + r.f2) + q.f2);

@@ -279,7 +279,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
   }
 }
 
-void ContactEffect::sum_per_particle(Scene& scene) {
+void ContactEffect::sum_per_particle(Scene& scene, bool set) {
   auto& P = scene.particles;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
   // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
@@ -301,13 +301,18 @@ void ContactEffect::sum_per_particle(Scene& scene) {
   // particles at a time where the processor has AVX2 and none of them is deferred.
   const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
   const std::ptrdiff_t end = n * (thread + 1) / threads;
-  const ParticleSumArgs four{forces, torques, reactions, actions, deferred};
+  const ParticleSumArgs four{forces, torques, reactions, actions, deferred, set};
   for (std::ptrdiff_t j = n * thread / threads; j < end; ++j) {
     if (direct_ && (j = sum_particles_avx2(four, j, end)) == end) break;
     Vec3& force = forces[j];
     Vec3& torque = torques[j];
-    force += reactions[j].force;
-    torque += reactions[j].torque;
+    if (set) {
+      force = reactions[j].force;
+      torque = reactions[j].torque;
+    } else {
+      force += reactions[j].force;
+      torque += reactions[j].torque;
+    }
     if (!deferred[j]) {
       force += actions[j].force;
       torque += actions[j].torque;
@@ -325,6 +330,14 @@ void ContactEffect::sum_per_particle(Scene& scene) {
 }
 
 void ContactEffect::add_forces(Scene& scene) {
+  forces(scene, false);
+}
+
+void ContactEffect::set_forces(Scene& scene) {
+  forces(scene, true);
+}
+
+void ContactEffect::forces(Scene& scene, bool set) {
   double t0 = now();
   auto& P = scene.particles;
   auto& contacts = scene.contacts;
@@ -403,7 +416,7 @@ void ContactEffect::add_forces(Scene& scene) {
 #pragma omp barrier
 #pragma omp masked
         t1 = now();
-        sum_per_particle(scene);
+        sum_per_particle(scene, set);
       }
     }
     if (!rebuild_needed) break;

@@ -31,6 +31,10 @@ public:
   unsigned hooks() const override { return kBeforeForces | kForces; }
   void before_forces(Scene& scene) override;
   void add_forces(Scene& scene) override;
+  /// add_forces on forces not yet zeroed: pass 2 sets each particle's force and torque to
+  /// its sums instead of adding them. The same bits as adding them to zero, since a sum
+  /// formed from +0 is never −0 (and +0 + x = x for every other x).
+  void set_forces(Scene& scene) override;
 
   const ContactLawParams& law() const { return params_.law; }
   double tan_friction() const { return tan_phi_; }
@@ -88,7 +92,9 @@ private:
   void law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end);
   /// Pass 2, called by every thread of add_forces' region, the last thing in it: each sums
   /// its own share of the particles (no barrier of its own: the region's end is one).
-  void sum_per_particle(Scene& scene);
+  void sum_per_particle(Scene& scene, bool set);
+  /// add_forces (set: set_forces).
+  void forces(Scene& scene, bool set);
   /// First particle of thread t's range of pass 1 among threads (t = threads gives n).
   std::ptrdiff_t range_start(int t, int threads) const;
   /// Fills deferred_ for a team of threads.

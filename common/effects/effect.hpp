@@ -25,11 +25,19 @@ public:
   virtual unsigned hooks() const = 0;
   virtual void before_forces(Scene&) {}
   virtual void add_forces(Scene&) {}
+  /// add_forces for the first effect at the forces point, on particle forces and torques
+  /// not yet zeroed this step: by default zero_particle_forces, then add_forces. An effect
+  /// that overwrites every particle's force and torque with exactly the bits it would have
+  /// added to zero may override it and save that pass over the particles.
+  virtual void set_forces(Scene& scene);
   virtual void before_integration(Scene&) {}
   virtual void after_integration(Scene&) {}
   /// Writes what the effect needs to continue bit-identically into scene.state
   /// (called before every checkpoint write). Stateless effects keep the default.
   virtual void save_state(Scene&) const {}
 };
+
+/// Every particle's force and torque set to zero (in parallel for a large scene).
+void zero_particle_forces(Scene& scene);
 
 } // namespace gouge

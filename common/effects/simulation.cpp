@@ -1,5 +1,4 @@
 #include "effects/simulation.hpp"
-#include "core/parallel.hpp"
 
 #include "dem/leapfrog.hpp"
 
@@ -32,14 +31,10 @@ void Simulation::save_state() {
 }
 
 void Simulation::step() {
-  auto& P = scene_.particles;
+  // The particles' forces and torques start from zero: the first effect at the forces
+  // point zeroes them or overwrites them (Effect::set_forces), here only without one.
   double t0 = now();
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
-#pragma omp parallel for schedule(static) if (n >= min_parallel_items())
-  for (std::ptrdiff_t p = 0; p < n; ++p) {
-    P.force[p].setZero();
-    P.torque[p].setZero();
-  }
+  if (at_[1].empty()) zero_particle_forces(scene_);
   for (auto& plate : scene_.plates)
     plate.force.setZero();
   integration_seconds_ += now() - t0;
@@ -52,7 +47,14 @@ void Simulation::step() {
     }
   };
   run(0, [&](Effect& e) { e.before_forces(scene_); });
-  run(1, [&](Effect& e) { e.add_forces(scene_); });
+  bool first = true;
+  run(1, [&](Effect& e) {
+    if (first)
+      e.set_forces(scene_);
+    else
+      e.add_forces(scene_);
+    first = false;
+  });
   t0 = now();
   collect_glued_forces(scene_);
   integration_seconds_ += now() - t0;

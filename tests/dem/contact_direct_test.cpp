@@ -9,6 +9,7 @@
 #include "core/parallel.hpp"
 #include "core/simd.hpp"
 #include "dem/contact_effect.hpp"
+#include "dem/gravity.hpp"
 #include "effects/simulation.hpp"
 #include "packings.hpp"
 #include "same_bits.hpp"
@@ -18,6 +19,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 #include <random>
+#include <string>
+#include <vector>
 
 using namespace gouge;
 using gouge::testing::same_bits;
@@ -119,5 +122,78 @@ TEST(ContactDirectPath, MatchesTheBatchedPathBitForBitOnOneAndTwoThreads) {
     EXPECT_GT(lost, 0u);
     EXPECT_GT(plate_touching, 0u);
   }
+  omp_set_num_threads(threads_before);
+}
+
+namespace {
+
+/// An effect at the forces point that adds nothing: listed first, it makes the step loop
+/// zero the forces itself (Effect::set_forces' default) before the contacts add theirs.
+class NoForce final : public Effect {
+public:
+  std::string_view name() const override { return "no force"; }
+  unsigned hooks() const override { return kForces; }
+};
+
+/// Effects in the order given by `names` ("none", "gravity", "contacts").
+std::unique_ptr<Simulation> make_listed(Scene& scene, const std::vector<std::string>& names,
+                                        bool direct) {
+  std::vector<std::unique_ptr<Effect>> effects;
+  for (const auto& n : names) {
+    if (n == "none") effects.push_back(std::make_unique<NoForce>());
+    if (n == "gravity") effects.push_back(std::make_unique<Gravity>(GravityParams{}));
+    if (n == "contacts") {
+      auto c = std::make_unique<ContactEffect>(law(), scene);
+      c->use_direct_path(direct);
+      effects.push_back(std::move(c));
+    }
+  }
+  return std::make_unique<Simulation>(scene, std::move(effects));
+}
+
+} // namespace
+
+// The contacts effect, first at the forces point, sets the particles' forces to its sums
+// instead of the step loop zeroing them and the effect adding (ContactEffect::set_forces):
+// the bits must be those of zeroing then adding, on both paths and thread counts. And
+// when another effect adds forces before it, the contacts must add to them, not set them
+// (gravity's weight must still be in the force).
+TEST(ContactForces, SetWhenFirstTheSameBitsAsAddedToZero) {
+  const Scene start = agitated_lattice();
+  const int threads_before = omp_get_max_threads();
+  for (int threads : {1, 2})
+    for (bool direct : {true, false}) {
+      if (direct && !simd::supports(simd::Lanes::avx2)) continue;
+      omp_set_num_threads(threads);
+      const std::vector<std::vector<std::string>> orders[] = {
+          {{"contacts"}, {"none", "contacts"}},
+          {{"gravity", "contacts"}, {"none", "gravity", "contacts"}}};
+      for (const auto& pair : orders) {
+        Scene a = start, b = start;
+        auto sa = make_listed(a, pair[0], direct), sb = make_listed(b, pair[1], direct);
+        for (int step = 0; step < 50; ++step) {
+          sa->step();
+          sb->step();
+          ASSERT_TRUE(same_bits(a.particles.force, b.particles.force))
+              << pair[0].front() << " first, " << threads << " threads, direct " << direct
+              << ", step " << step;
+          ASSERT_TRUE(same_bits(a.particles.torque, b.particles.torque));
+          ASSERT_TRUE(same_bits(a.particles.position, b.particles.position));
+        }
+      }
+      // Gravity listed first: its m g must survive the contacts (they add, not set). One
+      // step from the same state, so the contact forces differ only by rounding (~1e-17 N
+      // on forces of ~0.1 N), far below a thousandth of m g (~1e-10 N).
+      Scene g = start, c = start;
+      make_listed(g, {"gravity", "contacts"}, direct)->step();
+      make_listed(c, {"contacts"}, direct)->step();
+      const Vec3 acceleration = GravityParams{}.acceleration;
+      for (std::size_t p = 0; p < start.particles.size(); ++p) {
+        const Vec3 weight = start.particles.mass[p] * acceleration;
+        ASSERT_LT((g.particles.force[p] - c.particles.force[p] - weight).norm(),
+                  1e-3 * weight.norm())
+            << "particle " << p << ", " << threads << " threads, direct " << direct;
+      }
+    }
   omp_set_num_threads(threads_before);
 }
