@@ -4,8 +4,8 @@ scripts of this folder on the same checkpoint, one after the other on this machi
 prints the ratios.
 
   tests/benchmarks/yade/compare.py CHECKPOINT.h5 [--config configs/paper.toml]
-      [--threads 1,2] [--bin build/bin] [--dem-steps 300] [--fluid-steps 100] [--skip-fluid]
-      [--logs DIR]
+      [--threads 1,2] [--bin build/bin] [--dem-steps 300] [--repeat 1] [--fluid-steps 100]
+      [--skip-fluid] [--logs DIR]
 
 What runs (in this order, one program at a time, for each thread count T):
   1. gouge  bench-dem_shear CKPT CONFIG N        -> steps/s (it times 1 and 2 threads)
@@ -15,7 +15,9 @@ What runs (in this order, one program at a time, for each thread count T):
             CKPT: the coupled step (DEM + PFV, a solve every step, no remesh) from the
             difference of the two walls
   5. YADE   yade_pfv.py CKPT CONFIG M            -> remesh, fluid step, coupled step
-Ratios are gouge's speed over YADE's (above 1: gouge is faster). YADE is not part of the
+With --repeat R, steps 1 and 2 run R times, alternated, and the report gives every run
+and the medians (on a shared machine either program's rate can move by a third within
+minutes). Ratios are gouge's speed over YADE's (above 1: gouge is faster). YADE is not part of the
 test suite or CI: this is run by hand or by `make -C pipeline bench-yade`.
 Every figure is wall-clock time on a shared machine: the report says the load average.
 """
@@ -23,6 +25,7 @@ import argparse
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -92,6 +95,8 @@ def main():
     ap.add_argument("--bin", default=os.path.join(ROOT, "build", "bin"))
     ap.add_argument("--yade", default="yade")
     ap.add_argument("--dem-steps", type=int, default=300)
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="dry shear runs of each program, alternated (medians reported)")
     # gouge's coupled step is the difference of two runs (10 and 10 + N steps), whose
     # first fluid step factorizes (1-1.5 s, +-0.3 s from run to run): with N = 20 that
     # noise alone moved the step by 15 ms; 100 keeps it near 3 ms.
@@ -105,6 +110,8 @@ def main():
             sys.exit("compare: %s: no such file" % f)
     if shutil.which(a.yade) is None:
         sys.exit("compare: %s not found (make -C pipeline bench-deps installs YADE)" % a.yade)
+    if a.repeat < 1:
+        sys.exit("compare: --repeat: at least 1 (got %d)" % a.repeat)
     counts = [int(t) for t in a.threads.split(",")]
     if any(t not in (1, 2) for t in counts):
         sys.exit("compare: --threads: gouge's benchmarks measure 1 and 2 threads only")
@@ -128,15 +135,22 @@ def main():
         return [a.yade, "-n", "-x", "-j%d" % t], e
 
     # --- 1-2: dry shear step rate (bench-dem_shear times 1 and 2 threads) ---------------
-    out = run([os.path.join(a.bin, "bench-dem_shear"), ckpt, config, str(a.dem_steps)], env,
-              "gouge-dem_shear")
+    runs = {t: {"g": [], "y": []} for t in counts}
+    for k in range(a.repeat):
+        tag = "" if a.repeat == 1 else "-%d" % (k + 1)
+        out = run([os.path.join(a.bin, "bench-dem_shear"), ckpt, config, str(a.dem_steps)],
+                  env, "gouge-dem_shear" + tag)
+        for t in counts:
+            runs[t]["g"].append(grab(r"([\d.]+) steps/s", threads_block(out, t),
+                                     "gouge steps/s"))
+        for t in counts:
+            cmd, e = yade(t)
+            out = run(cmd + [os.path.join(HERE, "yade_dem_shear.py"), ckpt, config,
+                             str(a.dem_steps), "100"], e, "yade-dem_shear-j%d%s" % (t, tag))
+            runs[t]["y"].append(fields("YADE_DEM", out)["steps_per_s"])
     for t in counts:
-        res[t]["g_dem"] = grab(r"([\d.]+) steps/s", threads_block(out, t), "gouge steps/s")
-    for t in counts:
-        cmd, e = yade(t)
-        out = run(cmd + [os.path.join(HERE, "yade_dem_shear.py"), ckpt, config,
-                         str(a.dem_steps), "100"], e, "yade-dem_shear-j%d" % t)
-        res[t]["y_dem"] = fields("YADE_DEM", out)["steps_per_s"]
+        res[t]["g_dem"] = statistics.median(runs[t]["g"])
+        res[t]["y_dem"] = statistics.median(runs[t]["y"])
     print("  load after the dry runs: %s" % load(), flush=True)
 
     if not a.skip_fluid:
@@ -199,8 +213,14 @@ def main():
     for t in counts:
         r = res[t]
         print("--- %d thread%s" % (t, "s" if t > 1 else ""))
-        print("dry shear step rate:  gouge %8.1f steps/s  YADE %7.2f steps/s  gouge/YADE %6.1fx"
-              % (r["g_dem"], r["y_dem"], r["g_dem"] / r["y_dem"]))
+        if a.repeat > 1:
+            pairs = list(zip(runs[t]["g"], runs[t]["y"]))
+            print("dry shear runs (gouge / YADE steps/s = ratio): " +
+                  ", ".join("%.0f / %.1f = %.1fx" % (g, y, g / y) for g, y in pairs) +
+                  "; median ratio %.1fx" % statistics.median(g / y for g, y in pairs))
+        print("dry shear step rate:  gouge %8.1f steps/s  YADE %7.2f steps/s  gouge/YADE %6.1fx%s"
+              % (r["g_dem"], r["y_dem"], r["g_dem"] / r["y_dem"],
+                 "  (medians of %d runs)" % a.repeat if a.repeat > 1 else ""))
         line = "RATIOS threads=%d dem_steps=%.3f" % (t, r["g_dem"] / r["y_dem"])
         if "y_remesh" in r:
             g_amort = 1 / (r["g_coupled_s"] + r["g_remesh"] / 1000)
