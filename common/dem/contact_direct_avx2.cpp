@@ -83,15 +83,21 @@ struct Cell {
   V x, z, inverse_x, inverse_z;
 };
 
+/// A difference's squared length, its x and z first taken to their shortest image
+/// (Cell::shortest, then Vec3::squaredNorm's order).
+[[gnu::always_inline]] inline V periodic_length2(V& dx, V dy, V& dz, const Cell& cell) {
+  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
+  dx = dx - cell.x * _mm256_round_pd(dx * cell.inverse_x, kRound);
+  dz = dz - cell.z * _mm256_round_pd(dz * cell.inverse_z, kRound);
+  return (dx * dx + dy * dy) + dz * dz;
+}
+
 [[gnu::always_inline]] inline Branch branch(V xi, V yi, V zi, V ri, V xj, V yj, V zj, V rj,
                                             const Cell& cell) {
-  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
   Branch b;
   b.dx = xj - xi, b.dz = zj - zi;
   b.dy = yj - yi;
-  b.dx = b.dx - cell.x * _mm256_round_pd(b.dx * cell.inverse_x, kRound);
-  b.dz = b.dz - cell.z * _mm256_round_pd(b.dz * cell.inverse_z, kRound);
-  b.dist2 = (b.dx * b.dx + b.dy * b.dy) + b.dz * b.dz;
+  b.dist2 = periodic_length2(b.dx, b.dy, b.dz, cell);
   b.reach = ri + rj;
   return b;
 }
@@ -329,7 +335,6 @@ std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& args, std::ptrdiff_t p, std:
   const BodyCopyArgs a = args;
   const Cell cell{L::splat(a.cell_x), L::splat(a.cell_z), L::splat(a.inverse_x),
                   L::splat(a.inverse_z)};
-  constexpr int kRound = _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC; // std::nearbyint
   const V zero = L::zero();
   // The two largest per lane: the two largest of all are among them.
   V first4 = zero, second4 = zero;
@@ -370,9 +375,7 @@ std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& args, std::ptrdiff_t p, std:
     V dx = _mm256_blend_pd(_mm256_blend_pd(lo, d1, 0b0100), hi, 0b1010);
     const V dy = _mm256_permute_pd(_mm256_blend_pd(lo, d1, 0b1001), 0b0101);
     V dz = _mm256_blend_pd(_mm256_blend_pd(hi, d1, 0b0010), lo, 0b1000);
-    dx = dx - cell.x * _mm256_round_pd(dx * cell.inverse_x, kRound);
-    dz = dz - cell.z * _mm256_round_pd(dz * cell.inverse_z, kRound);
-    const V d = (dx * dx + dy * dy) + dz * dz;
+    const V d = periodic_length2(dx, dy, dz, cell);
     second4 = _mm256_max_pd(second4, _mm256_min_pd(d, first4));
     first4 = _mm256_max_pd(first4, d);
   }
