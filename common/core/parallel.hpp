@@ -9,4 +9,10 @@
 
 namespace gouge {
 std::ptrdiff_t min_parallel_items();
+
+/// First item of thread t's share when n items are split evenly among `threads`
+/// (t = threads gives n).
+inline std::ptrdiff_t even_share_start(std::ptrdiff_t n, int t, int threads) {
+  return n * t / threads;
 }
+} // namespace gouge

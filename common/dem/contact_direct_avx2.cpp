@@ -22,6 +22,21 @@ static_assert(sizeof(Contact) == 8 * sizeof(double) && alignof(Contact) == 64);
 static_assert(offsetof(Contact, normal_force) == 8);
 static_assert(sizeof(ForceTorque) == 6 * sizeof(double));
 
+/// The centres and radii of four bodies, one per lane (the first four doubles of each).
+struct Spheres {
+  V x, y, z, radius;
+};
+
+[[gnu::always_inline]] inline Spheres load_spheres(const ContactBody* bodies, std::int32_t p0,
+                                                   std::int32_t p1, std::int32_t p2,
+                                                   std::int32_t p3) {
+  Spheres s;
+  L::transpose(_mm256_loadu_pd(&bodies[p0].x), _mm256_loadu_pd(&bodies[p1].x),
+               _mm256_loadu_pd(&bodies[p2].x), _mm256_loadu_pd(&bodies[p3].x), s.x, s.y, s.z,
+               s.radius);
+  return s;
+}
+
 /// Four bodies, one per lane.
 struct Bodies {
   V x, y, z, radius;
@@ -35,9 +50,9 @@ struct Bodies {
   const double* q1 = &bodies[p1].x;
   const double* q2 = &bodies[p2].x;
   const double* q3 = &bodies[p3].x;
+  const Spheres s = load_spheres(bodies, p0, p1, p2, p3);
   Bodies b;
-  L::transpose(_mm256_loadu_pd(q0), _mm256_loadu_pd(q1), _mm256_loadu_pd(q2), _mm256_loadu_pd(q3),
-               b.x, b.y, b.z, b.radius);
+  b.x = s.x, b.y = s.y, b.z = s.z, b.radius = s.radius;
   L::transpose(_mm256_loadu_pd(q0 + 4), _mm256_loadu_pd(q1 + 4), _mm256_loadu_pd(q2 + 4),
                _mm256_loadu_pd(q3 + 4), b.velocity.x, b.velocity.y, b.velocity.z, b.spin.x);
   const __m128d e0 = _mm_loadu_pd(q0 + 8), e1 = _mm_loadu_pd(q1 + 8);
@@ -56,21 +71,6 @@ struct Bodies {
   ends[1] = _mm256_castpd256_pd128(hi);
   ends[2] = _mm256_extractf128_pd(lo, 1);
   ends[3] = _mm256_extractf128_pd(hi, 1);
-}
-
-/// The centres and radii of four bodies, one per lane (the first four doubles of each).
-struct Spheres {
-  V x, y, z, radius;
-};
-
-[[gnu::always_inline]] inline Spheres load_spheres(const ContactBody* bodies, std::int32_t p0,
-                                                   std::int32_t p1, std::int32_t p2,
-                                                   std::int32_t p3) {
-  Spheres s;
-  L::transpose(_mm256_loadu_pd(&bodies[p0].x), _mm256_loadu_pd(&bodies[p1].x),
-               _mm256_loadu_pd(&bodies[p2].x), _mm256_loadu_pd(&bodies[p3].x), s.x, s.y, s.z,
-               s.radius);
-  return s;
 }
 
 /// Branch vector i → j (shortest image along x and z), its squared length and r_i + r_j,

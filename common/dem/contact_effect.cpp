@@ -300,9 +300,9 @@ void ContactEffect::sum_per_particle(Scene& scene, bool set) {
   // Each thread its own share (which thread sums a particle changes nothing), four
   // particles at a time where the processor has AVX2 and none of them is deferred.
   const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
-  const std::ptrdiff_t end = n * (thread + 1) / threads;
+  const std::ptrdiff_t end = even_share_start(n, thread + 1, threads);
   const ParticleSumArgs four{forces, torques, reactions, actions, deferred, set};
-  for (std::ptrdiff_t j = n * thread / threads; j < end; ++j) {
+  for (std::ptrdiff_t j = even_share_start(n, thread, threads); j < end; ++j) {
     if (direct_ && (j = sum_particles_avx2(four, j, end)) == end) break;
     Vec3& force = forces[j];
     Vec3& torque = torques[j];
@@ -370,8 +370,8 @@ void ContactEffect::forces(Scene& scene, bool set) {
       // has AVX2 (the same values), the rest one by one. Which thread copies a particle
       // changes nothing: the two largest displacements are merged across threads.
       const int thread = omp_get_thread_num();
-      const std::ptrdiff_t end = n * (thread + 1) / threads;
-      std::ptrdiff_t p = n * thread / threads;
+      const std::ptrdiff_t end = even_share_start(n, thread + 1, threads);
+      std::ptrdiff_t p = even_share_start(n, thread, threads);
       if (direct_) {
         const BodyCopyArgs copy{P.position.data(),
                                 P.velocity.data(),
@@ -411,8 +411,7 @@ void ContactEffect::forces(Scene& scene, bool set) {
       const bool rebuild = check_list && search_.exceeds_skin(largest, threads, scene);
       if (thread == 0) rebuild_needed = rebuild;
       if (!rebuild) {
-        law_on_range(scene, range_start(omp_get_thread_num(), threads),
-                     range_start(omp_get_thread_num() + 1, threads));
+        law_on_range(scene, range_start(thread, threads), range_start(thread + 1, threads));
 #pragma omp barrier
 #pragma omp masked
         t1 = now();
