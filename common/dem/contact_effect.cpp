@@ -50,28 +50,35 @@ void ContactEffect::before_forces(Scene& scene) {
 
 void ContactEffect::rebuild(Scene& scene) {
   search_.build(scene, pairs_);
+  // The arrays sized by the list keep their memory from one rebuild to the next, with room
+  // for a list that grows: fresh pages for the 2.6 MB of contacts cost more than the
+  // rest of the rebuild (paper shear).
+  const std::size_t m = pairs_.size();
+  auto room = [m](auto& v) {
+    if (v.capacity() < m) v.reserve(m + m / 4);
+  };
+  room(spare_contacts_), room(results_), room(normal_stiffness_), room(gather_contacts_);
   // Carry the history of every pair that was already in the list (both lists sorted).
-  std::vector<Contact> next(pairs_.size());
+  std::vector<Contact>& next = spare_contacts_;
+  next.resize(m);
   std::size_t old = 0;
   const auto& prev = scene.contacts;
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  for (std::size_t k = 0; k < m; ++k) {
     const auto key = pairs_[k];
     while (old < prev.size() && std::make_pair(prev[old].i, prev[old].j) < key)
       ++old;
     if (old < prev.size() && prev[old].i == key.first && prev[old].j == key.second)
       next[k] = prev[old];
-    else {
-      next[k].i = key.first;
-      next[k].j = key.second;
-    }
+    else
+      next[k] = Contact{key.first, key.second};
   }
-  scene.contacts.swap(next);
-  results_.assign(pairs_.size(), ForceTorque{});
+  scene.contacts.swap(next); // the old list becomes the spare
+  results_.assign(m, ForceTorque{});
   deferred_team_ = 0;
   const auto& radius = scene.particles.radius;
   const double E = params_.law.contact_modulus;
-  normal_stiffness_.resize(pairs_.size());
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  normal_stiffness_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
     const double ri = radius[pairs_[k].first];
     normal_stiffness_[k] =
         normal_stiffness(E, ri, pairs_[k].second >= 0 ? radius[pairs_[k].second] : ri);
@@ -82,7 +89,7 @@ void ContactEffect::rebuild(Scene& scene) {
   first_contact_.assign(n + 1, 0);
   gather_offsets_.assign(n + 1, 0);
   plate_contacts_.clear();
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+  for (std::size_t k = 0; k < m; ++k) {
     ++first_contact_[pairs_[k].first + 1];
     if (pairs_[k].second >= 0)
       ++gather_offsets_[pairs_[k].second + 1];
@@ -96,7 +103,7 @@ void ContactEffect::rebuild(Scene& scene) {
   // Per particle j its contacts (i, j) in list order.
   gather_contacts_.resize(gather_offsets_[n]);
   std::vector<std::int32_t> fill(gather_offsets_.begin(), gather_offsets_.end() - 1);
-  for (std::size_t k = 0; k < pairs_.size(); ++k)
+  for (std::size_t k = 0; k < m; ++k)
     if (pairs_[k].second >= 0)
       gather_contacts_[fill[pairs_[k].second]++] = static_cast<std::int32_t>(k);
 }

@@ -56,6 +56,8 @@ private:
   double tan_phi_;
   NeighbourSearch search_;
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;
+  /// The list before the last rebuild, whose memory the next rebuild fills.
+  std::vector<Contact> spare_contacts_;
   /// Per contact k, what it does to its second body (particle j or the plate), kept only
   /// for plate contacts and for the contacts of a particle whose actions come from more
   /// than one thread's range (deferred_[j]); pass 2 sums those through gather_contacts_.

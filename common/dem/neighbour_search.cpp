@@ -44,6 +44,18 @@ bool NeighbourSearch::exceeds_skin(const std::array<double, 2>* largest2, int co
   return first + second >= params_.skin;
 }
 
+namespace {
+
+/// A particle as the build reads it, copied in bin order: a neighbour bin's candidates
+/// are then read from consecutive memory, and three bins side by side along x (one row
+/// of the bin grid) from one run of it.
+struct BinItem {
+  double x, y, z, radius;
+  std::int32_t particle, group;
+};
+
+} // namespace
+
 void NeighbourSearch::build(const Scene& scene,
                             std::vector<std::pair<std::int32_t, std::int32_t>>& pairs) {
   const auto& P = scene.particles;
@@ -67,7 +79,7 @@ void NeighbourSearch::build(const Scene& scene,
     iy = std::clamp(static_cast<int>(std::floor((x.y() - ymin) / bin)), 0, ny - 1);
   };
   const std::size_t nbins = static_cast<std::size_t>(nx) * ny * nz;
-  std::vector<std::int32_t> bin_start(nbins + 1, 0), bin_items(n);
+  std::vector<std::int32_t> bin_start(nbins + 1, 0);
   std::vector<std::int32_t> bin_index(n);
   for (std::size_t p = 0; p < n; ++p) {
     int ix, iy, iz;
@@ -77,83 +89,136 @@ void NeighbourSearch::build(const Scene& scene,
   }
   for (std::size_t b = 0; b < nbins; ++b)
     bin_start[b + 1] += bin_start[b];
+  std::vector<BinItem> items(n);
   {
     std::vector<std::int32_t> fill(bin_start.begin(), bin_start.end() - 1);
-    for (std::size_t p = 0; p < n; ++p)
-      bin_items[fill[bin_index[p]]++] = static_cast<std::int32_t>(p);
-  }
-  // Neighbouring bin offsets along each axis, without repeats when an axis has < 3 bins.
-  auto offsets = [](int count, bool periodic) {
-    std::vector<int> o;
-    for (int d = -1; d <= 1; ++d) {
-      if (periodic && count < 3 &&
-          std::find(o.begin(), o.end(), ((d % count) + count) % count) != o.end())
-        continue;
-      o.push_back(periodic && count < 3 ? ((d % count) + count) % count : d);
+    for (std::size_t p = 0; p < n; ++p) {
+      const Vec3& x = P.position[p];
+      items[fill[bin_index[p]]++] = {
+          x.x(), x.y(), x.z(), P.radius[p], static_cast<std::int32_t>(p), P.group[p]};
     }
-    return o;
+  }
+  // The neighbour bins along z (distinct ones when the axis has fewer than three), and
+  // along x as at most two runs of consecutive bins within a row: [first, last) pairs.
+  struct Runs {
+    int count = 0;
+    std::array<std::array<int, 2>, 2> run{};
   };
-  const auto ox = offsets(nx, true), oz = offsets(nz, true);
-  const bool small_x = nx < 3, small_z = nz < 3;
+  std::vector<Runs> x_runs(nx);
+  for (int ix = 0; ix < nx; ++ix) {
+    Runs& r = x_runs[ix];
+    if (nx < 3)
+      r.run[r.count++] = {0, nx};
+    else if (ix == 0)
+      r.run[r.count++] = {0, 2}, r.run[r.count++] = {nx - 1, nx};
+    else if (ix == nx - 1)
+      r.run[r.count++] = {0, 1}, r.run[r.count++] = {nx - 2, nx};
+    else
+      r.run[r.count++] = {ix - 1, ix + 2};
+  }
+  std::vector<std::array<int, 3>> z_bins(nz);
+  std::vector<int> z_count(nz, 0);
+  for (int iz = 0; iz < nz; ++iz)
+    for (int d = -1; d <= 1; ++d) {
+      const int jz = ((iz + d) % nz + nz) % nz;
+      if (std::find(z_bins[iz].begin(), z_bins[iz].begin() + z_count[iz], jz) ==
+          z_bins[iz].begin() + z_count[iz])
+        z_bins[iz][z_count[iz]++] = jz;
+    }
   const Vec3 inverse = scene.cell.inverse_size();
 
   const double y_bottom = scene.plates[kBottom].position.y();
   const double y_top = scene.plates[kTop].position.y();
   const int nthreads = std::ptrdiff_t(n) >= min_parallel_items() ? omp_get_max_threads() : 1;
-  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> local(nthreads);
+  // Each pair is tested once, from the particle in the lower bin (from the lower particle
+  // within one bin): the test is symmetric to the bit (x_j − x_i is exactly −(x_i − x_j),
+  // and nearbyint is odd), so this finds the pairs that testing both ways would. Found as
+  // (lower, higher), per thread; then counted, placed and sorted per particle i.
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>>& found = found_;
+  found.resize(nthreads);
 #pragma omp parallel num_threads(nthreads)
   {
-    auto& out = local[omp_get_thread_num()];
+    auto& out = found[omp_get_thread_num()];
     out.clear();
-    std::vector<std::int32_t> partners;
 #pragma omp for schedule(static)
     for (std::size_t pi = 0; pi < n; ++pi) {
       const auto i = static_cast<std::int32_t>(pi);
       const int gi = P.group[i];
       const Vec3 xi = P.position[i];
       const double ri = P.radius[i];
-      // Plates first: they sort before particle partners (negative j).
       if (gi != 2 && y_top - xi.y() - ri < skin) out.emplace_back(i, kTopPlateIndex);
       if (gi != 1 && xi.y() - ri - y_bottom < skin) out.emplace_back(i, kBottomPlateIndex);
+      // gap < skin as |d|² < (r_i + r_j + skin)², without a square root, widened by 1e-10
+      // relative so that it holds every pair whose rounded gap is below the skin (the few
+      // it adds, ~1e-14 m beyond, are candidates that do not touch: they change no
+      // force). Pairs of one plate's glued particles left out. The tests are combined
+      // without branches, and so is j > i in i's own bin: alone it would be a coin toss
+      // for the branch predictor.
+      auto scan = [&](const BinItem* it, const BinItem* last, std::int32_t above) {
+        for (; it != last; ++it) {
+          double dx = it->x - xi.x(), dz = it->z - xi.z();
+          const double dy = it->y - xi.y();
+          dx -= L.x() * std::nearbyint(dx * inverse.x());
+          dz -= L.z() * std::nearbyint(dz * inverse.z());
+          const double reach = ri + it->radius + skin;
+          const bool near = (dx * dx + dy * dy) + dz * dz < reach * reach * (1 + 1e-10);
+          const bool glued_together = gi != 0 && gi == it->group;
+          if (near & (it->particle > above) & !glued_together)
+            out.emplace_back(std::min(i, it->particle), std::max(i, it->particle));
+        }
+      };
       int ix, iy, iz;
       bin_of(xi, ix, iy, iz);
-      partners.clear();
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int jy = iy + dy;
-        if (jy < 0 || jy >= ny) continue;
-        for (int dz : oz) {
-          const int jz = small_z ? dz : ((iz + dz) % nz + nz) % nz;
-          for (int dx : ox) {
-            const int jx = small_x ? dx : ((ix + dx) % nx + nx) % nx;
-            const std::size_t b = (static_cast<std::size_t>(jy) * nz + jz) * nx + jx;
-            // A bin's items are in increasing particle order: start past i.
-            const std::int32_t* const first = bin_items.data() + bin_start[b];
-            const std::int32_t* const last = bin_items.data() + bin_start[b + 1];
-            for (const std::int32_t* it = std::upper_bound(first, last, i); it != last; ++it) {
-              const std::int32_t j = *it;
-              const int gj = P.group[j];
-              if (gi != 0 && gi == gj) continue;
-              // gap < skin as |d|² < (r_i + r_j + skin)², without a square root, widened
-              // by 1e-10 relative so that it holds every pair whose rounded gap is below
-              // the skin (the few it adds, ~1e-14 m beyond, are candidates that do not
-              // touch: they change no force).
-              const double reach = ri + P.radius[j] + skin;
-              if (scene.cell.shortest(P.position[j] - xi, inverse).squaredNorm() <
-                  reach * reach * (1 + 1e-10))
-                partners.push_back(j);
+      const std::size_t own_row = static_cast<std::size_t>(iy) * nz + iz;
+      for (int jy = std::max(0, iy - 1); jy <= std::min(ny - 1, iy + 1); ++jy)
+        for (int c = 0; c < z_count[iz]; ++c) {
+          const std::size_t row = static_cast<std::size_t>(jy) * nz + z_bins[iz][c];
+          if (row < own_row) continue;
+          const Runs& runs = x_runs[ix];
+          for (int r = 0; r < runs.count; ++r) {
+            int first = runs.run[r][0], last = runs.run[r][1];
+            if (row == own_row) {
+              if (last <= ix) continue; // bins below i's own
+              if (first < ix) first = ix;
+              // i's own bin: the particles after i.
+              if (first == ix) {
+                scan(items.data() + bin_start[row * nx + ix],
+                     items.data() + bin_start[row * nx + ix + 1], i);
+                ++first;
+              }
             }
+            scan(items.data() + bin_start[row * nx + first],
+                 items.data() + bin_start[row * nx + last], -1);
           }
         }
-      }
-      std::sort(partners.begin(), partners.end());
-      for (auto j : partners)
-        out.emplace_back(i, j);
     }
   }
-  pairs.clear();
-  for (const auto& l : local)
-    pairs.insert(pairs.end(), l.begin(), l.end());
-  // Within one i the plate entries were pushed top (-2) then bottom (-1): already sorted.
+  // Sorted by (i, j): counted per i, placed, then each i's few sorted (the plates' negative
+  // indices first). The same list whatever the thread count.
+  std::vector<std::int32_t>& start = pair_start_;
+  start.assign(n + 1, 0);
+  for (const auto& l : found)
+    for (const auto& pr : l)
+      ++start[pr.first + 1];
+  for (std::size_t p = 0; p < n; ++p)
+    start[p + 1] += start[p];
+  pairs.resize(start[n]);
+  {
+    std::vector<std::int32_t> fill(start.begin(), start.end() - 1);
+    for (const auto& l : found)
+      for (const auto& pr : l)
+        pairs[fill[pr.first]++] = pr;
+  }
+  // A few pairs each (3.4 in the paper's shear): insertion sort, on their j alone.
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::int32_t k = start[p] + 1; k < start[p + 1]; ++k) {
+      const std::int32_t j = pairs[k].second;
+      std::int32_t m = k;
+      for (; m > start[p] && pairs[m - 1].second > j; --m)
+        pairs[m].second = pairs[m - 1].second;
+      pairs[m].second = j;
+    }
 
   reference_positions_ = P.position;
   reference_plate_y_[0] = y_bottom;

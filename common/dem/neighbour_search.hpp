@@ -77,6 +77,10 @@ private:
   NeighbourSearchParams params_;
   std::vector<Vec3> reference_positions_;
   mutable std::vector<std::array<double, 2>> largest_; ///< displacement_scratch's slots
+  /// build's scratch, kept for the next build: the pairs each thread found, and where each
+  /// particle's pairs start.
+  std::vector<std::vector<std::pair<std::int32_t, std::int32_t>>> found_;
+  std::vector<std::int32_t> pair_start_;
   double reference_plate_y_[2] = {0, 0};
   bool built_ = false;
   std::int64_t builds_ = 0;
