@@ -194,19 +194,23 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
   const V zero = L::zero();
   constexpr int kCapacity = ContactBatch::capacity;
   static_assert(kCapacity % 4 == 0);
-  // Four passes over a batch of up to 32 touching candidates: which candidates touch,
-  // four at a time from the spheres alone (about 30% do not, and every later pass skips
-  // them); the inputs of those that do; the law on the whole batch (its loops are short
-  // and independent, so the processor overlaps the long sqrt and divide chains of several
-  // lanes); the records and the sums.
+  // Four passes over a batch of 32 touching candidates: which candidates touch, four at a
+  // time from the spheres alone (about 30% do not, and every later pass skips them); the
+  // inputs of those that do; the law on the whole batch (its loops are short and
+  // independent, so the processor overlaps the long sqrt and divide chains of several
+  // lanes); the records and the sums. The touching ones of the last four tested that do
+  // not fit (up to three) are carried to the next batch, so every batch but the last
+  // before a stop is full: ending each at the last whole four left 2 of 32 lanes idle in
+  // the later passes (paper shear). They stay in list order.
   ContactBatch batch;
-  alignas(16) std::int32_t kk[kCapacity]; // per lane, its candidate
-  alignas(32) double ij[kCapacity];       // per lane, the record's (i, j)
+  alignas(16) std::int32_t kk[kCapacity + 4]; // per lane, its candidate, and those carried
+  alignas(32) double ij[kCapacity];           // per lane, the record's (i, j)
   const std::int32_t* const ijs = reinterpret_cast<const std::int32_t*>(ij);
+  int carried = 0;      // touching candidates carried to the next batch
+  bool stopped = false; // at a plate contact or at the tail
   for (;;) {
-    int lanes = 0;
-    bool stopped = false; // at a plate contact or at the tail
-    while (lanes <= kCapacity - 4) {
+    int lanes = carried;
+    while (!stopped && lanes < kCapacity) {
       if (k + 4 > k_end) {
         stopped = true;
         break;
@@ -240,6 +244,8 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       k += 4;
     }
     if (lanes == 0) return k; // stopped, nothing touching since the last batch
+    carried = std::max(0, lanes - kCapacity);
+    lanes -= carried;
 
     // The inputs, four touching candidates at a time; the last group is completed with
     // copies of its last candidate, which the records and the sums leave out.
@@ -326,7 +332,9 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
         _mm_storeu_pd(action + 4, _mm_add_pd(_mm_loadu_pd(action + 4), on_j_end[m]));
       }
     }
-    if (stopped) return k;
+    for (int l = 0; l < carried; ++l)
+      kk[l] = kk[kCapacity + l];
+    if (stopped && carried == 0) return k;
   }
 }
 
