@@ -87,16 +87,21 @@ TEST(LeapfrogLanes, MatchTheScalarUpdateBitForBit) {
 // collect_glued_forces skips free particles eight at a time: the plates must still get
 // every glued particle's force, summed in particle order (the same bits as a plain loop
 // over all particles), whatever the glued ones' places: runs of them, lone ones at the
-// edges of a block of eight, and in the tail past the last full block.
+// edges of a block of eight, and in the tail past the last full block; and more of them
+// than one chunk of its list (256 per plate) holds.
 TEST(GluedForces, EveryGluedParticleInParticleOrder) {
-  Scene s = mixed_particles(1003); // 125 blocks of eight and a tail of three
+  Scene s = mixed_particles(2003); // 250 blocks of eight and a tail of three
   auto& P = s.particles;
   std::fill(P.group.begin(), P.group.end(), static_cast<int>(Group::Free));
-  for (std::size_t p : {0ul, 7ul, 8ul, 15ul, 100ul, 1001ul, 1002ul})
+  for (std::size_t p : {0ul, 7ul, 8ul, 15ul, 100ul, 2001ul, 2002ul})
     P.group[p] = static_cast<int>(Group::BottomPlate);
   for (std::size_t p = 500; p < 540; ++p)
     P.group[p] = static_cast<int>(p % 3 ? Group::TopPlate : Group::BottomPlate);
-  P.group[999] = static_cast<int>(Group::TopPlate);
+  for (std::size_t p = 1000; p < 1900; ++p) // 360 of each plate, 180 free, mixed
+    P.group[p] = static_cast<int>(p % 5 == 0  ? Group::Free
+                                  : p % 5 < 3 ? Group::TopPlate
+                                              : Group::BottomPlate);
+  P.group[1999] = static_cast<int>(Group::TopPlate);
   const Vec3 start[2] = {Vec3(1, 2, 3), Vec3(-4, 5, -6)};
   s.plates[kBottom].force = start[kBottom];
   s.plates[kTop].force = start[kTop];
