@@ -15,9 +15,22 @@ using simd::dot;
 using simd::scale;
 using simd::sub;
 
+/// What the law gives one group of lanes (stage 4 of update), in registers.
 template <class Lanes>
-[[gnu::always_inline]] inline void update(ContactBatch& b, double stiffness_ratio, double tan_phi,
-                                          double dt) {
+struct GroupForces {
+  using V = typename Lanes::V;
+  using W = simd::V3<Lanes>;
+  W normal;   ///< new unit normal
+  V fn;       ///< N, normal force
+  W shear;    ///< N, new F_t
+  W force;    ///< N, on j
+  W moment_i; ///< arm_i · n × F_t
+  W torque_j; ///< N m, on j
+};
+
+/// Stages 1 to 3 of update, on the whole batch.
+template <class Lanes>
+[[gnu::always_inline]] inline void prepare(ContactBatch& b, double dt) {
   using V = typename Lanes::V;
   using W = simd::V3<Lanes>;
   auto load3 = [](const double* x, const double* y, const double* z, int l) {
@@ -28,10 +41,10 @@ template <class Lanes>
     Lanes::store(y + l, v.y);
     Lanes::store(z + l, v.z);
   };
-  const V zero = Lanes::zero(), one = Lanes::splat(1), half = Lanes::splat(0.5);
-  const V half_dt = Lanes::splat(0.5 * dt), ratio = Lanes::splat(stiffness_ratio);
-  const V step = Lanes::splat(dt), friction = Lanes::splat(tan_phi);
-  // Four loops over the lanes, split at the square roots and divisions: each loop's
+  const V one = Lanes::splat(1), half = Lanes::splat(0.5);
+  const V half_dt = Lanes::splat(0.5 * dt);
+  // Four loops over the lanes (the fourth in update, or the caller's, group by group
+  // through forces_of_group), split at the square roots and divisions: each loop's
   // iterations are short and independent, so the processor overlaps one group's long
   // sqrt → div chain with the next groups' (one loop would stall on every chain, its
   // iterations too long for the reorder window). The stages pass their values through the
@@ -69,35 +82,71 @@ template <class Lanes>
   for (int l = 0; l < b.size; l += w)
     Lanes::store(b.rescale + l,
                  Lanes::sqrt(Lanes::load(b.before2 + l) / Lanes::load(b.after2 + l)));
-  // 4. Increment, normal force and Coulomb cap.
-  for (int l = 0; l < b.size; l += w) {
-    const W n = load3(b.nx, b.ny, b.nz, l);
-    const V overlap = Lanes::load(b.overlap + l);
-    const V rescale = Lanes::load(b.rescale + l);
-    const V keep = Lanes::both(Lanes::not_equal(Lanes::load(b.before2 + l), zero),
-                               Lanes::greater(Lanes::load(b.after2 + l), zero));
-    const W s = load3(b.tux, b.tuy, b.tuz, l);
-    W shear = {Lanes::select(keep, rescale * s.x, zero), Lanes::select(keep, rescale * s.y, zero),
-               Lanes::select(keep, rescale * s.z, zero)};
-    const V kn = Lanes::load(b.kn + l);
-    shear = sub(shear, scale((ratio * kn) * step, load3(b.vtx, b.vty, b.vtz, l)));
-    const V fn = kn * overlap;
-    const V cap = fn * friction;
-    // Few contacts slide (about 170 of 28,700 in the paper's steady shear), so the cap's
-    // square root and division are skipped where no lane slides: the same bits, as a lane
-    // that does not slide is scaled by exactly one.
-    const V s2 = dot(shear, shear);
-    const V slides = Lanes::greater(s2, cap * cap);
-    if (Lanes::any(slides)) shear = scale(Lanes::select(slides, cap / Lanes::sqrt(s2), one), shear);
+}
 
-    const W moment = cross(n, shear);
-    const V arm_i = Lanes::load(b.ri + l) - half * overlap;
-    const V arm_j = Lanes::load(b.rj + l) - half * overlap;
-    Lanes::store(b.fn + l, fn);
-    store3(b.sx, b.sy, b.sz, l, shear);
-    store3(b.fx, b.fy, b.fz, l, add(scale(fn, n), shear));
-    store3(b.mix, b.miy, b.miz, l, scale(arm_i, moment));
-    store3(b.tjx, b.tjy, b.tjz, l, scale(-arm_j, moment));
+/// Stage 4 of update on the group of lanes from l, after prepare: increment, normal
+/// force and Coulomb cap.
+template <class Lanes>
+[[gnu::always_inline]] inline GroupForces<Lanes>
+forces_of_group(const ContactBatch& b, int l, double stiffness_ratio, double tan_phi, double dt) {
+  using V = typename Lanes::V;
+  using W = simd::V3<Lanes>;
+  auto load3 = [](const double* x, const double* y, const double* z, int l) {
+    return W{Lanes::load(x + l), Lanes::load(y + l), Lanes::load(z + l)};
+  };
+  const V zero = Lanes::zero(), one = Lanes::splat(1), half = Lanes::splat(0.5);
+  const V ratio = Lanes::splat(stiffness_ratio);
+  const V step = Lanes::splat(dt), friction = Lanes::splat(tan_phi);
+  GroupForces<Lanes> g;
+  g.normal = load3(b.nx, b.ny, b.nz, l);
+  const W& n = g.normal;
+  const V overlap = Lanes::load(b.overlap + l);
+  const V rescale = Lanes::load(b.rescale + l);
+  const V keep = Lanes::both(Lanes::not_equal(Lanes::load(b.before2 + l), zero),
+                             Lanes::greater(Lanes::load(b.after2 + l), zero));
+  const W s = load3(b.tux, b.tuy, b.tuz, l);
+  W shear = {Lanes::select(keep, rescale * s.x, zero), Lanes::select(keep, rescale * s.y, zero),
+             Lanes::select(keep, rescale * s.z, zero)};
+  const V kn = Lanes::load(b.kn + l);
+  shear = sub(shear, scale((ratio * kn) * step, load3(b.vtx, b.vty, b.vtz, l)));
+  const V fn = kn * overlap;
+  const V cap = fn * friction;
+  // Few contacts slide (about 170 of 28,700 in the paper's steady shear), so the cap's
+  // square root and division are skipped where no lane slides: the same bits, as a lane
+  // that does not slide is scaled by exactly one.
+  const V s2 = dot(shear, shear);
+  const V slides = Lanes::greater(s2, cap * cap);
+  if (Lanes::any(slides)) shear = scale(Lanes::select(slides, cap / Lanes::sqrt(s2), one), shear);
+
+  const W moment = cross(n, shear);
+  const V arm_i = Lanes::load(b.ri + l) - half * overlap;
+  const V arm_j = Lanes::load(b.rj + l) - half * overlap;
+  g.fn = fn;
+  g.shear = shear;
+  g.force = add(scale(fn, n), shear);
+  g.moment_i = scale(arm_i, moment);
+  g.torque_j = scale(-arm_j, moment);
+  return g;
+}
+
+template <class Lanes>
+[[gnu::always_inline]] inline void update(ContactBatch& b, double stiffness_ratio, double tan_phi,
+                                          double dt) {
+  using W = simd::V3<Lanes>;
+  auto store3 = [](double* x, double* y, double* z, int l, const W& v) {
+    Lanes::store(x + l, v.x);
+    Lanes::store(y + l, v.y);
+    Lanes::store(z + l, v.z);
+  };
+  prepare<Lanes>(b, dt);
+  // 4. Increment, normal force and Coulomb cap.
+  for (int l = 0; l < b.size; l += Lanes::width) {
+    const GroupForces<Lanes> g = forces_of_group<Lanes>(b, l, stiffness_ratio, tan_phi, dt);
+    Lanes::store(b.fn + l, g.fn);
+    store3(b.sx, b.sy, b.sz, l, g.shear);
+    store3(b.fx, b.fy, b.fz, l, g.force);
+    store3(b.mix, b.miy, b.miz, l, g.moment_i);
+    store3(b.tjx, b.tjy, b.tjz, l, g.torque_j);
   }
 }
 

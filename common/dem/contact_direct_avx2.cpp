@@ -288,27 +288,29 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
 
     batch.size = lanes;
     batch.pad();
-    contact_batch_kernel::update<L>(batch, a.stiffness_ratio, a.tan_phi, a.dt);
+    contact_batch_kernel::prepare<L>(batch, a.dt);
 
-    // The records written back and the sums per particle, four lanes at a time (the last
-    // group may hold fewer), lane by lane in list order as the batched path's flush (one
-    // subtraction or addition per component, the same as Vec3's). A pair that does not
-    // touch would add +0, which changes no sum.
+    // The law's last stage, the records written back and the sums per particle, four
+    // lanes at a time (the last group may hold fewer), lane by lane in list order as the
+    // batched path's flush (one subtraction or addition per component, the same as
+    // Vec3's). The last stage's results go straight from registers into the rows. A pair
+    // that does not touch would add +0, which changes no sum.
     for (int l = 0; l < lanes; l += 4) {
+      const contact_batch_kernel::GroupForces<L> g =
+          contact_batch_kernel::forces_of_group<L>(batch, l, a.stiffness_ratio, a.tan_phi, a.dt);
       V w[4], u[4];
-      L::transpose(L::load(ij + l), L::load(batch.fn + l), L::load(batch.nx + l),
-                   L::load(batch.ny + l), w[0], w[1], w[2], w[3]);
-      L::transpose(L::load(batch.nz + l), L::load(batch.sx + l), L::load(batch.sy + l),
-                   L::load(batch.sz + l), u[0], u[1], u[2], u[3]);
+      L::transpose(L::load(ij + l), g.fn, g.normal.x, g.normal.y, w[0], w[1], w[2], w[3]);
+      L::transpose(g.normal.z, g.shear.x, g.shear.y, g.shear.z, u[0], u[1], u[2], u[3]);
       // What each lane adds to its particles, as rows laid out as a ForceTorque (force,
       // then torque): −(F, arm_i n × F_t) on i and (F, torque) on j.
-      const V fx = L::load(batch.fx + l), fy = L::load(batch.fy + l), fz = L::load(batch.fz + l);
       V on_i[4], on_j[4];
       __m128d on_i_end[4], on_j_end[4];
-      L::transpose(fx, fy, fz, L::load(batch.mix + l), on_i[0], on_i[1], on_i[2], on_i[3]);
-      row_ends(L::load(batch.miy + l), L::load(batch.miz + l), on_i_end);
-      L::transpose(fx, fy, fz, L::load(batch.tjx + l), on_j[0], on_j[1], on_j[2], on_j[3]);
-      row_ends(L::load(batch.tjy + l), L::load(batch.tjz + l), on_j_end);
+      L::transpose(g.force.x, g.force.y, g.force.z, g.moment_i.x, on_i[0], on_i[1], on_i[2],
+                   on_i[3]);
+      row_ends(g.moment_i.y, g.moment_i.z, on_i_end);
+      L::transpose(g.force.x, g.force.y, g.force.z, g.torque_j.x, on_j[0], on_j[1], on_j[2],
+                   on_j[3]);
+      row_ends(g.torque_j.y, g.torque_j.z, on_j_end);
       const int n = std::min(4, lanes - l);
 #pragma GCC unroll 4
       for (int m = 0; m < 4; ++m) {
