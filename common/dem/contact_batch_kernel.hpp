@@ -28,9 +28,37 @@ struct GroupForces {
   W torque_j; ///< N m, on j
 };
 
+/// Stage 1 of update on one group of lanes: the unit normal d / |d| and the overlap
+/// r_i + r_j − |d|, stored into the batch from lane l.
+template <class Lanes>
+[[gnu::always_inline]] inline void
+store_normal_and_overlap(ContactBatch& b, int l, const simd::V3<Lanes>& d, typename Lanes::V dist2,
+                         typename Lanes::V reach) {
+  const typename Lanes::V dist = Lanes::sqrt(dist2);
+  Lanes::store(b.overlap + l, reach - dist);
+  const simd::V3<Lanes> n = scale(Lanes::splat(1) / dist, d);
+  Lanes::store(b.nx + l, n.x);
+  Lanes::store(b.ny + l, n.y);
+  Lanes::store(b.nz + l, n.z);
+}
+
+/// Stages 2 and 3 of update, on the whole batch, after stage 1.
+template <class Lanes>
+[[gnu::always_inline]] inline void prepare_after_normals(ContactBatch& b, double dt);
+
 /// Stages 1 to 3 of update, on the whole batch.
 template <class Lanes>
 [[gnu::always_inline]] inline void prepare(ContactBatch& b, double dt) {
+  // 1. Distance, normal and overlap.
+  for (int l = 0; l < b.size; l += Lanes::width)
+    store_normal_and_overlap<Lanes>(
+        b, l, simd::V3<Lanes>{Lanes::load(b.dx + l), Lanes::load(b.dy + l), Lanes::load(b.dz + l)},
+        Lanes::load(b.dist2 + l), Lanes::load(b.reach + l));
+  prepare_after_normals<Lanes>(b, dt);
+}
+
+template <class Lanes>
+[[gnu::always_inline]] inline void prepare_after_normals(ContactBatch& b, double dt) {
   using V = typename Lanes::V;
   using W = simd::V3<Lanes>;
   auto load3 = [](const double* x, const double* y, const double* z, int l) {
@@ -41,22 +69,15 @@ template <class Lanes>
     Lanes::store(y + l, v.y);
     Lanes::store(z + l, v.z);
   };
-  const V one = Lanes::splat(1), half = Lanes::splat(0.5);
+  const V half = Lanes::splat(0.5);
   const V half_dt = Lanes::splat(0.5 * dt);
-  // Four loops over the lanes (the fourth in update, or the caller's, group by group
-  // through forces_of_group), split at the square roots and divisions: each loop's
-  // iterations are short and independent, so the processor overlaps one group's long
-  // sqrt → div chain with the next groups' (one loop would stall on every chain, its
-  // iterations too long for the reorder window). The stages pass their values through the
-  // batch, stored and reloaded exactly.
+  // Four loops over the lanes (the first in prepare, or the caller's; the fourth in
+  // update, or the caller's, group by group through forces_of_group), split at the square
+  // roots and divisions: each loop's iterations are short and independent, so the
+  // processor overlaps one group's long sqrt → div chain with the next groups' (one loop
+  // would stall on every chain, its iterations too long for the reorder window). The
+  // stages pass their values through the batch, stored and reloaded exactly.
   constexpr int w = Lanes::width;
-  // 1. Distance, normal and overlap.
-  for (int l = 0; l < b.size; l += w) {
-    const W d = load3(b.dx, b.dy, b.dz, l);
-    const V dist = Lanes::sqrt(Lanes::load(b.dist2 + l));
-    Lanes::store(b.overlap + l, Lanes::load(b.reach + l) - dist);
-    store3(b.nx, b.ny, b.nz, l, scale(one / dist, d));
-  }
   // 2. Kinematics, as ContactEffect::add_forces forms them, and rotate_shear_force up to
   // its rescaling.
   for (int l = 0; l < b.size; l += w) {

@@ -127,12 +127,19 @@ struct PackedRows {
   V f0, f1, f2, t0, t1, t2;
 };
 
-/// Four particles' rows of six (force, torque), 24 doubles from `rows`, split into their
-/// forces and torques packed as Vec3 arrays are.
-[[gnu::always_inline]] inline PackedRows split_rows(const double* rows) {
-  const V r0 = _mm256_loadu_pd(rows), r1 = _mm256_loadu_pd(rows + 4);
-  const V r2 = _mm256_loadu_pd(rows + 8), r3 = _mm256_loadu_pd(rows + 12);
-  const V r4 = _mm256_loadu_pd(rows + 16), r5 = _mm256_loadu_pd(rows + 20);
+/// Four particles' rows of six (force, torque): 24 doubles in six vectors.
+struct Rows {
+  V r0, r1, r2, r3, r4, r5;
+};
+
+[[gnu::always_inline]] inline Rows load_rows(const double* rows) {
+  return {_mm256_loadu_pd(rows),      _mm256_loadu_pd(rows + 4),  _mm256_loadu_pd(rows + 8),
+          _mm256_loadu_pd(rows + 12), _mm256_loadu_pd(rows + 16), _mm256_loadu_pd(rows + 20)};
+}
+
+/// Four particles' rows split into their forces and torques packed as Vec3 arrays are.
+[[gnu::always_inline]] inline PackedRows split_rows(const Rows& rows) {
+  const V r0 = rows.r0, r1 = rows.r1, r2 = rows.r2, r3 = rows.r3, r4 = rows.r4, r5 = rows.r5;
   const __m128d lo1 = _mm256_castpd256_pd128(r1), lo2 = _mm256_castpd256_pd128(r2);
   const __m128d lo3 = _mm256_castpd256_pd128(r3), lo4 = _mm256_castpd256_pd128(r4);
   const __m128d lo5 = _mm256_castpd256_pd128(r5);
@@ -163,19 +170,22 @@ std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& args, std::ptrdiff_t p,
     std::uint32_t deferred;
     std::memcpy(&deferred, a.deferred + p, sizeof deferred);
     if (deferred) break;
-    const PackedRows r = split_rows(a.reactions[p].force.data());
-    const PackedRows q = split_rows(a.actions[p].force.data());
+    const Rows reaction = load_rows(a.reactions[p].force.data());
+    const Rows action = load_rows(a.actions[p].force.data());
     double* const f = a.force[p].data();
     double* const t = a.torque[p].data();
-    if (a.set) {
-      _mm256_storeu_pd(f, r.f0 + q.f0);
-      _mm256_storeu_pd(f + 4, r.f1 + q.f1);
-      _mm256_storeu_pd(f + 8, r.f2 + q.f2);
-      _mm256_storeu_pd(t, r.t0 + q.t0);
-      _mm256_storeu_pd(t + 4, r.t1 + q.t1);
-      _mm256_storeu_pd(t + 8, r.t2 + q.t2);
+    if (a.set) { // the rows added before they are split: the same additions, one split
+      const PackedRows sum =
+          split_rows({reaction.r0 + action.r0, reaction.r1 + action.r1, reaction.r2 + action.r2,
+                      reaction.r3 + action.r3, reaction.r4 + action.r4, reaction.r5 + action.r5});
+      _mm256_storeu_pd(f, sum.f0), _mm256_storeu_pd(f + 4, sum.f1);
+      _mm256_storeu_pd(f + 8, sum.f2);
+      _mm256_storeu_pd(t, sum.t0), _mm256_storeu_pd(t + 4, sum.t1);
+      _mm256_storeu_pd(t + 8, sum.t2);
       continue;
     }
+    const PackedRows r = split_rows(reaction);
+    const PackedRows q = split_rows(action);
     _mm256_storeu_pd(f, (_mm256_loadu_pd(f) + r.f0) + q.f0);
     _mm256_storeu_pd(f + 4, (_mm256_loadu_pd(f + 4) + r.f1) + q.f1);
     _mm256_storeu_pd(f + 8, (_mm256_loadu_pd(f + 8) + r.f2) + q.f2);
@@ -267,9 +277,9 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       const Bodies bi = load_bodies(a.bodies, c0->i, c1->i, c2->i, c3->i);
       const Bodies bj = load_bodies(a.bodies, c0->j, c1->j, c2->j, c3->j);
       const Branch d = branch(bi.x, bi.y, bi.z, bi.radius, bj.x, bj.y, bj.z, bj.radius, cell);
-      L::store(batch.dx + l, d.dx), L::store(batch.dy + l, d.dy), L::store(batch.dz + l, d.dz);
-      L::store(batch.dist2 + l, d.dist2);
-      L::store(batch.reach + l, d.reach);
+      // The law's first stage here, from registers.
+      contact_batch_kernel::store_normal_and_overlap<L>(batch, l, W{d.dx, d.dy, d.dz}, d.dist2,
+                                                        d.reach);
       L::store(batch.ri + l, bi.radius), L::store(batch.rj + l, bj.radius);
       L::store(batch.kn + l,
                _mm256_set_pd(a.normal_stiffness[kk[l + 3]], a.normal_stiffness[kk[l + 2]],
@@ -286,9 +296,8 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       L::store(ij + l, pair);
     }
 
-    batch.size = lanes;
-    batch.pad();
-    contact_batch_kernel::prepare<L>(batch, a.dt);
+    batch.size = (lanes + 3) / 4 * 4; // whole groups, every lane of them gathered above
+    contact_batch_kernel::prepare_after_normals<L>(batch, a.dt);
 
     // The law's last stage, the records written back and the sums per particle, four
     // lanes at a time (the last group may hold fewer), lane by lane in list order as the
