@@ -42,6 +42,8 @@ Scene mixed_particles(std::size_t n) {
     const int kind = static_cast<int>(p % 97);
     if (kind == 5) P.group[p] = static_cast<int>(Group::BottomPlate);
     if (kind == 17) P.group[p] = static_cast<int>(Group::TopPlate);
+    if (kind >= 70 && kind < 78) // a run of glued ones, both plates, whole groups of four
+      P.group[p] = static_cast<int>(kind % 2 ? Group::TopPlate : Group::BottomPlate);
     if (kind == 29) P.position[p].x() = 4e-3 * (1 - 1e-9);        // crosses x = L at once
     if (kind == 41) P.position[p].z() = 1e-12;                    // and z = 0, if v_z < 0
     if (kind == 53) P.angular_velocity[p] = 1e5 * Vec3(1, -1, 1); // 3.5e-3 rad: trig path
