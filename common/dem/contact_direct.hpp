@@ -50,8 +50,8 @@ struct DirectContactArgs {
   double stiffness_ratio, tan_phi, dt;
 };
 
-/// What the bodies' copy reads and writes: per particle its ContactBody, its two sums
-/// zeroed, and when `reference` is set its squared displacement since the list's build
+/// What the bodies' copy reads and writes: per particle its ContactBody, and when
+/// `reference` is set its squared displacement since the list's build
 /// (NeighbourSearch::displacement2).
 struct BodyCopyArgs {
   const Vec3* position;
@@ -60,8 +60,6 @@ struct BodyCopyArgs {
   const double* radius;
   const Vec3* reference; ///< positions at the list's build, or null for no check
   ContactBody* bodies;
-  ForceTorque* reactions;
-  ForceTorque* actions;
   double cell_x, cell_z;       ///< m, periodic lengths
   double inverse_x, inverse_z; ///< 1/m
 };
@@ -78,8 +76,8 @@ std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& a, std::ptrdiff_t p, std::pt
 struct ParticleSumArgs {
   Vec3* force;                  ///< N, per particle
   Vec3* torque;                 ///< N m, per particle
-  const ForceTorque* reactions; ///< per particle, pass 1's sums on it as i
-  const ForceTorque* actions;   ///< per particle, pass 1's sums on it as j
+  ForceTorque* reactions;       ///< per particle, pass 1's sums on it as i (zeroed)
+  ForceTorque* actions;         ///< per particle, pass 1's sums on it as j (zeroed)
   const std::uint8_t* deferred; ///< per particle: its actions are in the results instead
   bool set;                     ///< the forces and torques are set, not added to
 };
@@ -87,7 +85,8 @@ struct ParticleSumArgs {
 /// Pass 2 for particles p, p + 1, … four at a time while four remain before end and none
 /// of them is deferred: force += reaction's force, then += action's force (the torque
 /// alike), component by component as Vec3's += (with `set`, force = reaction's force +
-/// action's force: ContactEffect::set_forces). Returns the first particle left for the
+/// action's force: ContactEffect::set_forces); the reactions and actions read are left
+/// zero, for the next step's pass 1. Returns the first particle left for the
 /// caller (a deferred one among the next four, or the tail). Only call it where
 /// simd::supports(simd::Lanes::avx2).
 std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& a, std::ptrdiff_t p, std::ptrdiff_t end);

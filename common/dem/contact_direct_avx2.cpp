@@ -170,8 +170,20 @@ std::ptrdiff_t sum_particles_avx2(const ParticleSumArgs& args, std::ptrdiff_t p,
     std::uint32_t deferred;
     std::memcpy(&deferred, a.deferred + p, sizeof deferred);
     if (deferred) break;
-    const Rows reaction = load_rows(a.reactions[p].force.data());
-    const Rows action = load_rows(a.actions[p].force.data());
+    double* const sums_i = a.reactions[p].force.data();
+    double* const sums_j = a.actions[p].force.data();
+    const Rows reaction = load_rows(sums_i);
+    const Rows action = load_rows(sums_j);
+    // Zero for the next step's pass 1, in lines this pass has just read (the copy of the
+    // bodies had zeroed them, fetching 96 bytes a particle for it). Written out: as a
+    // loop, GCC calls it a memset and emits a slow `rep stos`.
+    const V zero = L::zero();
+    _mm256_storeu_pd(sums_i, zero), _mm256_storeu_pd(sums_i + 4, zero);
+    _mm256_storeu_pd(sums_i + 8, zero), _mm256_storeu_pd(sums_i + 12, zero);
+    _mm256_storeu_pd(sums_i + 16, zero), _mm256_storeu_pd(sums_i + 20, zero);
+    _mm256_storeu_pd(sums_j, zero), _mm256_storeu_pd(sums_j + 4, zero);
+    _mm256_storeu_pd(sums_j + 8, zero), _mm256_storeu_pd(sums_j + 12, zero);
+    _mm256_storeu_pd(sums_j + 16, zero), _mm256_storeu_pd(sums_j + 20, zero);
     double* const f = a.force[p].data();
     double* const t = a.torque[p].data();
     if (a.set) { // the rows added before they are split: the same additions, one split
@@ -372,15 +384,6 @@ std::ptrdiff_t copy_bodies_avx2(const BodyCopyArgs& args, std::ptrdiff_t p, std:
                        _mm256_blend_pd(_mm256_loadu_pd(v), _mm256_broadcast_sd(w), 0b1000));
       _mm_storeu_pd(row + 8, _mm_loadu_pd(w + 1));
     }
-    double* const sums_i = a.reactions[p].force.data();
-    double* const sums_j = a.actions[p].force.data();
-    // Written out: as a loop, GCC calls it a memset and emits a slow `rep stos`.
-    _mm256_storeu_pd(sums_i, zero), _mm256_storeu_pd(sums_i + 4, zero);
-    _mm256_storeu_pd(sums_i + 8, zero), _mm256_storeu_pd(sums_i + 12, zero);
-    _mm256_storeu_pd(sums_i + 16, zero), _mm256_storeu_pd(sums_i + 20, zero);
-    _mm256_storeu_pd(sums_j, zero), _mm256_storeu_pd(sums_j + 4, zero);
-    _mm256_storeu_pd(sums_j + 8, zero), _mm256_storeu_pd(sums_j + 12, zero);
-    _mm256_storeu_pd(sums_j + 16, zero), _mm256_storeu_pd(sums_j + 20, zero);
     if (!a.reference) continue;
     // The four displacements as NeighbourSearch::displacement2 forms them: the
     // differences on the twelve packed coordinates, then x, y and z apart.

@@ -298,8 +298,8 @@ void ContactEffect::sum_per_particle(Scene& scene, bool set) {
   // compiler would otherwise reload every member's data pointer after each of them.
   Vec3* const forces = P.force.data();
   Vec3* const torques = P.torque.data();
-  const ForceTorque* const reactions = reactions_.data();
-  const ForceTorque* const actions = actions_.data();
+  ForceTorque* const reactions = reactions_.data();
+  ForceTorque* const actions = actions_.data();
   const ForceTorque* const results = results_.data();
   const std::uint8_t* const deferred = deferred_.data();
   const std::int32_t* const offsets = gather_offsets_.data();
@@ -313,16 +313,18 @@ void ContactEffect::sum_per_particle(Scene& scene, bool set) {
     if (direct_ && (j = sum_particles_avx2(four, j, end)) == end) break;
     Vec3& force = forces[j];
     Vec3& torque = torques[j];
+    const ForceTorque reaction = reactions[j], action = actions[j];
+    reactions[j] = actions[j] = ForceTorque{}; // zero for the next step's pass 1
     if (set) {
-      force = reactions[j].force;
-      torque = reactions[j].torque;
+      force = reaction.force;
+      torque = reaction.torque;
     } else {
-      force += reactions[j].force;
-      torque += reactions[j].torque;
+      force += reaction.force;
+      torque += reaction.torque;
     }
     if (!deferred[j]) {
-      force += actions[j].force;
-      torque += actions[j].torque;
+      force += action.force;
+      torque += action.torque;
       continue;
     }
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -386,8 +388,6 @@ void ContactEffect::forces(Scene& scene, bool set) {
                                 P.radius.data(),
                                 check_list ? search_.reference_positions() : nullptr,
                                 bodies_.data(),
-                                reactions_.data(),
-                                actions_.data(),
                                 cell_size.x(),
                                 cell_size.z(),
                                 inverse_size.x(),
@@ -398,8 +398,6 @@ void ContactEffect::forces(Scene& scene, bool set) {
         const Vec3& x = P.position[p];
         const Vec3 &v = P.velocity[p], &w = P.angular_velocity[p];
         bodies_[p] = {x.x(), x.y(), x.z(), P.radius[p], v.x(), v.y(), v.z(), w.x(), w.y(), w.z()};
-        reactions_[p] = ForceTorque{};
-        actions_[p] = ForceTorque{};
         if (check_list)
           NeighbourSearch::keep_two_largest(search_.displacement2(p, x, inverse_size, cell_size),
                                             first, second);

@@ -69,7 +69,8 @@ private:
   /// Per particle, what the law reads of it, copied once per step.
   std::vector<ContactBody> bodies_;
   /// Per particle i, the sum of the reactions −F of its own contacts (i, ·) in list order,
-  /// from zero: pass 1 forms them as the batches come back, pass 2 adds them.
+  /// from zero: pass 1 forms them as the batches come back, pass 2 adds them and leaves
+  /// them zero for the next step (as actions_; both start zero, and grow with zeros).
   std::vector<ForceTorque> reactions_;
   /// Per particle j, the sum of the actions of its contacts (i < j, j) in list order, from
   /// zero, formed by pass 1 as the batches come back. Every contributor i of a particle
