@@ -38,15 +38,15 @@ struct ForceTorque {
 
 /// What the direct path reads and writes (the contacts effect's own arrays).
 struct DirectContactArgs {
-  Contact* contacts;              ///< the list, sorted by (i, j)
-  const ContactBody* bodies;      ///< per particle
-  const double* normal_stiffness; ///< N/m, per candidate
-  ForceTorque* reactions;         ///< per particle i: −F and −arm_i n × F_t, summed
-  ForceTorque* actions;           ///< per particle j not deferred: F and the torque, summed
-  ForceTorque* results;           ///< per candidate, for a deferred j (and 0 when lost)
-  const std::uint8_t* deferred;   ///< per particle
-  double cell_x, cell_z;          ///< m, periodic lengths
-  double inverse_x, inverse_z;    ///< 1/m
+  Contact* contacts;            ///< the list, sorted by (i, j)
+  const ContactBody* bodies;    ///< per particle
+  double contact_modulus;       ///< Pa: k_n = 2 E r_i r_j / (r_i + r_j), normal_stiffness
+  ForceTorque* reactions;       ///< per particle i: −F and −arm_i n × F_t, summed
+  ForceTorque* actions;         ///< per particle j not deferred: F and the torque, summed
+  ForceTorque* results;         ///< per candidate, for a deferred j (and 0 when lost)
+  const std::uint8_t* deferred; ///< per particle
+  double cell_x, cell_z;        ///< m, periodic lengths
+  double inverse_x, inverse_z;  ///< 1/m
   double stiffness_ratio, tan_phi, dt;
 };
 

@@ -213,7 +213,7 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
   const DirectContactArgs a = args;
   const Cell cell{L::splat(a.cell_x), L::splat(a.cell_z), L::splat(a.inverse_x),
                   L::splat(a.inverse_z)};
-  const V zero = L::zero();
+  const V zero = L::zero(), two_modulus = L::splat(2 * a.contact_modulus);
   constexpr int kCapacity = ContactBatch::capacity;
   static_assert(kCapacity % 4 == 0);
   // Four passes over a batch of 32 touching candidates: which candidates touch, four at a
@@ -293,9 +293,9 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       contact_batch_kernel::store_normal_and_overlap<L>(batch, l, W{d.dx, d.dy, d.dz}, d.dist2,
                                                         d.reach);
       L::store(batch.ri + l, bi.radius), L::store(batch.rj + l, bj.radius);
-      L::store(batch.kn + l,
-               _mm256_set_pd(a.normal_stiffness[kk[l + 3]], a.normal_stiffness[kk[l + 2]],
-                             a.normal_stiffness[kk[l + 1]], a.normal_stiffness[kk[l]]));
+      // normal_stiffness's operations in its order, from the radii at hand (the list's
+      // per-candidate copy would be 320 KB more to read a step).
+      L::store(batch.kn + l, ((two_modulus * bi.radius) * bj.radius) / (bi.radius + bj.radius));
       const W dv = simd::sub(bj.velocity, bi.velocity);
       L::store(batch.dvx + l, dv.x), L::store(batch.dvy + l, dv.y);
       L::store(batch.dvz + l, dv.z);

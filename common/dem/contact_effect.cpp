@@ -260,7 +260,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
   };
   const DirectContactArgs direct{contacts.data(),
                                  bodies_.data(),
-                                 normal_stiffness_.data(),
+                                 params_.law.contact_modulus,
                                  reactions_.data(),
                                  actions_.data(),
                                  results_.data(),
