@@ -84,7 +84,8 @@ private:
   std::vector<std::uint8_t> deferred_;
   int deferred_team_ = 0; ///< team size deferred_ was computed for; 0 after a rebuild
   bool direct_;           ///< see use_direct_path
-  /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild.
+  /// Per candidate pair, k_n (N/m): fixed by the radii, so computed at each rebuild (the
+  /// batched path reads it; the direct path forms it from the radii it gathers).
   std::vector<double> normal_stiffness_;
   std::vector<std::int32_t> first_contact_; ///< per particle i, its contacts (i, ·)
   /// Per particle j, where its particle contacts (i, j) start in gather_contacts_.
