@@ -28,6 +28,21 @@ struct GroupForces {
   W torque_j; ///< N m, on j
 };
 
+/// Three of the batch's component arrays from lane l, as one vector triple.
+template <class Lanes>
+[[gnu::always_inline]] inline simd::V3<Lanes> load3(const double* x, const double* y,
+                                                    const double* z, int l) {
+  return {Lanes::load(x + l), Lanes::load(y + l), Lanes::load(z + l)};
+}
+
+template <class Lanes>
+[[gnu::always_inline]] inline void store3(double* x, double* y, double* z, int l,
+                                          const simd::V3<Lanes>& v) {
+  Lanes::store(x + l, v.x);
+  Lanes::store(y + l, v.y);
+  Lanes::store(z + l, v.z);
+}
+
 /// Stage 1 of update on one group of lanes: the unit normal d / |d| and the overlap
 /// r_i + r_j − |d|, stored into the batch from lane l.
 template <class Lanes>
@@ -36,39 +51,14 @@ store_normal_and_overlap(ContactBatch& b, int l, const simd::V3<Lanes>& d, typen
                          typename Lanes::V reach) {
   const typename Lanes::V dist = Lanes::sqrt(dist2);
   Lanes::store(b.overlap + l, reach - dist);
-  const simd::V3<Lanes> n = scale(Lanes::splat(1) / dist, d);
-  Lanes::store(b.nx + l, n.x);
-  Lanes::store(b.ny + l, n.y);
-  Lanes::store(b.nz + l, n.z);
+  store3<Lanes>(b.nx, b.ny, b.nz, l, scale(Lanes::splat(1) / dist, d));
 }
 
 /// Stages 2 and 3 of update, on the whole batch, after stage 1.
 template <class Lanes>
-[[gnu::always_inline]] inline void prepare_after_normals(ContactBatch& b, double dt);
-
-/// Stages 1 to 3 of update, on the whole batch.
-template <class Lanes>
-[[gnu::always_inline]] inline void prepare(ContactBatch& b, double dt) {
-  // 1. Distance, normal and overlap.
-  for (int l = 0; l < b.size; l += Lanes::width)
-    store_normal_and_overlap<Lanes>(
-        b, l, simd::V3<Lanes>{Lanes::load(b.dx + l), Lanes::load(b.dy + l), Lanes::load(b.dz + l)},
-        Lanes::load(b.dist2 + l), Lanes::load(b.reach + l));
-  prepare_after_normals<Lanes>(b, dt);
-}
-
-template <class Lanes>
 [[gnu::always_inline]] inline void prepare_after_normals(ContactBatch& b, double dt) {
   using V = typename Lanes::V;
   using W = simd::V3<Lanes>;
-  auto load3 = [](const double* x, const double* y, const double* z, int l) {
-    return W{Lanes::load(x + l), Lanes::load(y + l), Lanes::load(z + l)};
-  };
-  auto store3 = [](double* x, double* y, double* z, int l, const W& v) {
-    Lanes::store(x + l, v.x);
-    Lanes::store(y + l, v.y);
-    Lanes::store(z + l, v.z);
-  };
   const V half = Lanes::splat(0.5);
   const V half_dt = Lanes::splat(0.5 * dt);
   // Four loops over the lanes (the first in prepare, or the caller's; the fourth in
@@ -81,28 +71,38 @@ template <class Lanes>
   // 2. Kinematics, as ContactEffect::add_forces forms them, and rotate_shear_force up to
   // its rescaling.
   for (int l = 0; l < b.size; l += w) {
-    const W n = load3(b.nx, b.ny, b.nz, l);
+    const W n = load3<Lanes>(b.nx, b.ny, b.nz, l);
     const V overlap = Lanes::load(b.overlap + l);
     const V arm_i = Lanes::load(b.ri + l) - half * overlap;
     const V arm_j = Lanes::load(b.rj + l) - half * overlap;
-    const W wi = load3(b.wix, b.wiy, b.wiz, l), wj = load3(b.wjx, b.wjy, b.wjz, l);
-    const W rv =
-        sub(load3(b.dvx, b.dvy, b.dvz, l), cross(add(scale(arm_j, wj), scale(arm_i, wi)), n));
+    const W wi = load3<Lanes>(b.wix, b.wiy, b.wiz, l), wj = load3<Lanes>(b.wjx, b.wjy, b.wjz, l);
+    const W rv = sub(load3<Lanes>(b.dvx, b.dvy, b.dvz, l),
+                     cross(add(scale(arm_j, wj), scale(arm_i, wi)), n));
     const W spin = add(wi, wj);
-    const W old_shear = load3(b.osx, b.osy, b.osz, l);
-    W s = sub(old_shear, cross(old_shear, cross(load3(b.onx, b.ony, b.onz, l), n)));
+    const W old_shear = load3<Lanes>(b.osx, b.osy, b.osz, l);
+    W s = sub(old_shear, cross(old_shear, cross(load3<Lanes>(b.onx, b.ony, b.onz, l), n)));
     s = sub(s, cross(s, scale(half_dt * dot(n, spin), n)));
     s = sub(s, scale(dot(s, n), n));
     Lanes::store(b.before2 + l, dot(old_shear, old_shear));
     Lanes::store(b.after2 + l, dot(s, s));
-    store3(b.tux, b.tuy, b.tuz, l, s);
-    store3(b.vtx, b.vty, b.vtz, l, sub(rv, scale(dot(rv, n), n)));
+    store3<Lanes>(b.tux, b.tuy, b.tuz, l, s);
+    store3<Lanes>(b.vtx, b.vty, b.vtz, l, sub(rv, scale(dot(rv, n), n)));
   }
   // 3. The rescaling to the old magnitude, when the contact holds a shear force (only a
   // pair that touched before does).
   for (int l = 0; l < b.size; l += w)
     Lanes::store(b.rescale + l,
                  Lanes::sqrt(Lanes::load(b.before2 + l) / Lanes::load(b.after2 + l)));
+}
+
+/// Stages 1 to 3 of update, on the whole batch.
+template <class Lanes>
+[[gnu::always_inline]] inline void prepare(ContactBatch& b, double dt) {
+  // 1. Distance, normal and overlap.
+  for (int l = 0; l < b.size; l += Lanes::width)
+    store_normal_and_overlap<Lanes>(b, l, load3<Lanes>(b.dx, b.dy, b.dz, l),
+                                    Lanes::load(b.dist2 + l), Lanes::load(b.reach + l));
+  prepare_after_normals<Lanes>(b, dt);
 }
 
 /// Stage 4 of update on the group of lanes from l, after prepare: increment, normal
@@ -112,24 +112,21 @@ template <class Lanes>
 forces_of_group(const ContactBatch& b, int l, double stiffness_ratio, double tan_phi, double dt) {
   using V = typename Lanes::V;
   using W = simd::V3<Lanes>;
-  auto load3 = [](const double* x, const double* y, const double* z, int l) {
-    return W{Lanes::load(x + l), Lanes::load(y + l), Lanes::load(z + l)};
-  };
   const V zero = Lanes::zero(), one = Lanes::splat(1), half = Lanes::splat(0.5);
   const V ratio = Lanes::splat(stiffness_ratio);
   const V step = Lanes::splat(dt), friction = Lanes::splat(tan_phi);
   GroupForces<Lanes> g;
-  g.normal = load3(b.nx, b.ny, b.nz, l);
+  g.normal = load3<Lanes>(b.nx, b.ny, b.nz, l);
   const W& n = g.normal;
   const V overlap = Lanes::load(b.overlap + l);
   const V rescale = Lanes::load(b.rescale + l);
   const V keep = Lanes::both(Lanes::not_equal(Lanes::load(b.before2 + l), zero),
                              Lanes::greater(Lanes::load(b.after2 + l), zero));
-  const W s = load3(b.tux, b.tuy, b.tuz, l);
+  const W s = load3<Lanes>(b.tux, b.tuy, b.tuz, l);
   W shear = {Lanes::select(keep, rescale * s.x, zero), Lanes::select(keep, rescale * s.y, zero),
              Lanes::select(keep, rescale * s.z, zero)};
   const V kn = Lanes::load(b.kn + l);
-  shear = sub(shear, scale((ratio * kn) * step, load3(b.vtx, b.vty, b.vtz, l)));
+  shear = sub(shear, scale((ratio * kn) * step, load3<Lanes>(b.vtx, b.vty, b.vtz, l)));
   const V fn = kn * overlap;
   const V cap = fn * friction;
   // Few contacts slide (about 170 of 28,700 in the paper's steady shear), so the cap's
@@ -153,21 +150,15 @@ forces_of_group(const ContactBatch& b, int l, double stiffness_ratio, double tan
 template <class Lanes>
 [[gnu::always_inline]] inline void update(ContactBatch& b, double stiffness_ratio, double tan_phi,
                                           double dt) {
-  using W = simd::V3<Lanes>;
-  auto store3 = [](double* x, double* y, double* z, int l, const W& v) {
-    Lanes::store(x + l, v.x);
-    Lanes::store(y + l, v.y);
-    Lanes::store(z + l, v.z);
-  };
   prepare<Lanes>(b, dt);
   // 4. Increment, normal force and Coulomb cap.
   for (int l = 0; l < b.size; l += Lanes::width) {
     const GroupForces<Lanes> g = forces_of_group<Lanes>(b, l, stiffness_ratio, tan_phi, dt);
     Lanes::store(b.fn + l, g.fn);
-    store3(b.sx, b.sy, b.sz, l, g.shear);
-    store3(b.fx, b.fy, b.fz, l, g.force);
-    store3(b.mix, b.miy, b.miz, l, g.moment_i);
-    store3(b.tjx, b.tjy, b.tjz, l, g.torque_j);
+    store3<Lanes>(b.sx, b.sy, b.sz, l, g.shear);
+    store3<Lanes>(b.fx, b.fy, b.fz, l, g.force);
+    store3<Lanes>(b.mix, b.miy, b.miz, l, g.moment_i);
+    store3<Lanes>(b.tjx, b.tjy, b.tjz, l, g.torque_j);
   }
 }
 
