@@ -1,4 +1,4 @@
-// Error kinds and the exit codes the programs map them to (DESIGN.md §4).
+// Error kinds and the exit codes the programs map them to (docs/design.md §4.1).
 #pragma once
 
 #include <stdexcept>

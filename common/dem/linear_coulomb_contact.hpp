@@ -1,5 +1,5 @@
 // Linear elastic contact with a Coulomb slider (Cundall & Strack 1979), in
-// YADE's conventions (DESIGN.md §2): F_n = k_n δ, k_n = 2 E r1 r2 / (r1 + r2),
+// YADE's conventions (docs/design.md §2.1): F_n = k_n δ, k_n = 2 E r1 r2 / (r1 + r2),
 // k_s = ratio · k_n, incremental shear force rotated with the contact frame,
 // |F_t| <= F_n tan φ. Pure functions of one contact (the same law on a batch of
 // particle contacts is in contact_batch.hpp); no I/O.

@@ -1,4 +1,4 @@
-// Macroscopic measures of the layer (SI section 2; DESIGN.md §2 "Observables").
+// Macroscopic measures of the layer (SI section 2; docs/design.md §2.5).
 // Porosity is given in two definitions, and every name says which.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Rough plates: the particles touching a plate when shear starts are glued to it and
-// move rigidly with it from then on (DESIGN.md §1).
+// move rigidly with it from then on (docs/design.md §1).
 #pragma once
 
 #include "core/scene.hpp"

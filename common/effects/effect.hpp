@@ -1,5 +1,5 @@
 // An effect is one piece of physics or control that a scene lists by name
-// (DESIGN.md §3). It declares the points of the step it needs; the step loop
+// (docs/design.md §3.2). It declares the points of the step it needs; the step loop
 // calls only those (as LAMMPS fixes declare setmask()).
 #pragma once
 

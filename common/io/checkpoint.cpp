@@ -1,4 +1,4 @@
-// HDF5 checkpoints: the layout of DESIGN.md §4 (see checkpoint.hpp).
+// HDF5 checkpoints: the layout of docs/design.md §4.2 (see checkpoint.hpp).
 #include "io/checkpoint.hpp"
 
 #include "core/errors.hpp"

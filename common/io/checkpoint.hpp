@@ -1,4 +1,4 @@
-// HDF5 checkpoints (DESIGN.md §4): root attributes, /particles, /cell, /plates,
+// HDF5 checkpoints (docs/design.md §4.2): root attributes, /particles, /cell, /plates,
 // /contacts, and one group per Scene::state entry (e.g. /fluid). Writes go to a
 // temporary file in the same folder, renamed into place.
 #pragma once

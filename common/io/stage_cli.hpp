@@ -1,4 +1,4 @@
-// The command line shared by every program (DESIGN.md §4): --config, --in,
+// The command line shared by every program (docs/design.md §4.1): --config, --in,
 // --out, --set (repeatable), --threads, --quiet, --resume, --help; and the
 // mapping of errors to exit codes (1 user error, 2 numerical failure, 130 interrupted).
 #pragma once

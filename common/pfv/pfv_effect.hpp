@@ -1,5 +1,5 @@
 // The "pfv" effect: the compressible pore fluid of DEM-PFV (SI section 1;
-// DESIGN.md §2 "PFV fluid"). Before the forces of a step it keeps the pore
+// docs/design.md §2.4). Before the forces of a step it keeps the pore
 // network up to date (remesh every [fluid].remesh_interval steps, or earlier
 // when a cell's volume changed by remesh_strain_tolerance) and every
 // solve_interval steps takes one backward-Euler fluid step (SI eq. 8) over the

@@ -1,4 +1,4 @@
-// Contact law of DESIGN.md §2 (linear normal, incremental tangential with frame
+// Contact law of docs/design.md §2.1 (linear normal, incremental tangential with frame
 // rotation, Coulomb cap) checked on two spheres.
 #include "dem/contact_effect.hpp"
 #include "dem/linear_coulomb_contact.hpp"

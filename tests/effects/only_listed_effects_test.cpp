@@ -1,4 +1,4 @@
-// A scene simulates only what it lists (DESIGN.md §3): an effect left out of a stage's
+// A scene simulates only what it lists (docs/design.md §3.2): an effect left out of a stage's
 // list is never constructed, a dry scene builds no pore triangulation, and the step loop
 // spends time only in the listed effects and the integrator.
 #include "config/scene_config.hpp"

@@ -1,4 +1,4 @@
-// Checkpoints (DESIGN.md §4): a write/read round trip must reproduce every number
+// Checkpoints (docs/design.md §4.2): a write/read round trip must reproduce every number
 // bit for bit (a resumed run continues bit-identically), and every bad input must
 // end in a one-line UserError naming the file, never a crash or HDF5's own noise.
 #include "io/checkpoint.hpp"

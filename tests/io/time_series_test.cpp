@@ -1,4 +1,4 @@
-// The <out>.csv time series (DESIGN.md §4): a header naming each column with its unit,
+// The <out>.csv time series (docs/design.md §4.4): a header naming each column with its unit,
 // values that read back exactly, and rows that survive a checkpoint so that a resumed
 // run writes the same CSV as an uninterrupted one.
 #include "io/time_series.hpp"

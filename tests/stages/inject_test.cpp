@@ -1,5 +1,5 @@
 // The inject stage as a user runs it: thread independence of the coupled
-// DEM-PFV run (DESIGN.md §3: every parallel loop writes per item and gathers in a
+// DEM-PFV run (docs/design.md §3.5: every parallel loop writes per item and gathers in a
 // fixed order, and the pressure solve does not depend on the thread count).
 #include "io/checkpoint.hpp"
 #include "io/series_csv.hpp"

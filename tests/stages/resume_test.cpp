@@ -1,4 +1,4 @@
-// Interruption and resume (DESIGN.md §4, issue 6): SIGINT during a stage writes a
+// Interruption and resume (docs/design.md §4.1, issue 6): SIGINT during a stage writes a
 // resumable checkpoint and exits 130; --resume continues it, and the result is
 // bit-identical to an uninterrupted run. The interrupt is sent by the process to itself
 // at a chosen step (GOUGE_TEST_INTERRUPT_STEP), through the real signal handler.

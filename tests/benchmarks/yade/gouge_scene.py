@@ -1,4 +1,4 @@
-# Builds in YADE the drained-shear scene of a gouge HDF5 checkpoint (DESIGN.md §1-§2, §4),
+# Builds in YADE the drained-shear scene of a gouge HDF5 checkpoint (docs/design.md §1-§2, §4),
 # for the side-by-side benchmarks (yade_dem_shear.py, yade_pfv.py). Imported from scripts
 # run by `yade -n -x`, where the yade names (O, Vector3, FrictMat, ...) are builtins.
 #
