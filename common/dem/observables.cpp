@@ -29,13 +29,14 @@ Observables measure(const Scene& s, double tan_phi, double band_exclusion) {
   o.slip_velocity = s.plates[kTop].velocity.x();
   const double yb = s.plates[kBottom].position.y(), yt = s.plates[kTop].position.y();
   const double a = yb + band_exclusion, b = yt - band_exclusion;
-  double solid = 0, solid_band = 0, free_force = 0;
+  double solid = 0, solid_free = 0, solid_band = 0, free_force = 0;
   std::int64_t n_free = 0;
   for (std::size_t p = 0; p < P.size(); ++p) {
     const double r = P.radius[p];
     solid += 4.0 / 3.0 * M_PI * r * r * r;
     if (b > a) solid_band += sphere_slab_volume(P.position[p].y(), r, a, b);
     if (!P.is_free(p)) continue;
+    solid_free += 4.0 / 3.0 * M_PI * r * r * r;
     ++n_free;
     o.kinetic_energy += 0.5 * P.mass[p] * P.velocity[p].squaredNorm() +
                         0.5 * P.inertia[p] * P.angular_velocity[p].squaredNorm();
@@ -43,6 +44,7 @@ Observables measure(const Scene& s, double tan_phi, double band_exclusion) {
     o.max_velocity = std::max(o.max_velocity, P.velocity[p].norm());
   }
   o.porosity_gap = o.gap > 0 ? 1 - solid / (o.gap * s.cell.area()) : 0;
+  o.porosity_free_particles = o.gap > 0 ? 1 - solid_free / (o.gap * s.cell.area()) : 0;
   o.porosity_band = b > a ? 1 - solid_band / ((b - a) * s.cell.area()) : 0;
   double contact_force = 0;
   std::int64_t touching = 0;

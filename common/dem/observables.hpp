@@ -1,5 +1,5 @@
 // Macroscopic measures of the layer (SI section 2; docs/design.md §2.5).
-// Porosity is given in two definitions, and every name says which.
+// Porosity is given in three definitions, and every name says which.
 #pragma once
 
 #include "core/scene.hpp"
@@ -7,11 +7,15 @@
 namespace gouge {
 
 struct Observables {
-  double normal_stress = 0;        ///< Pa, σ_n on the top plate (total: sample + fluid)
-  double shear_stress = 0;         ///< Pa, τ on the top plate
-  double gap = 0;                  ///< m, distance between the plate faces (layer thickness)
-  double porosity_gap = 0;         ///< 1 − V_solid / (gap · Lx · Lz), all particles
-  double porosity_band = 0;        ///< porosity of the central band [y_b + e, y_t − e]
+  double normal_stress = 0; ///< Pa, σ_n on the top plate (total: sample + fluid)
+  double shear_stress = 0;  ///< Pa, τ on the top plate
+  double gap = 0;           ///< m, distance between the plate faces (layer thickness)
+  double porosity_gap = 0;  ///< 1 − V_solid / (gap · Lx · Lz), all particles
+  double porosity_band = 0; ///< porosity of the central band [y_b + e, y_t − e]
+  /// 1 − V_free / (gap · Lx · Lz): only the particles not glued to a plate count as solid,
+  /// although the glued ones lie inside the gap. The definition of the paper group's YADE
+  /// scripts (the spheres not coloured as glued, over the volume between the plates).
+  double porosity_free_particles = 0;
   double kinetic_energy = 0;       ///< J, translation + rotation of free particles
   double unbalanced_force = 0;     ///< mean |resultant| of free particles / mean |contact force|
   double slip = 0;                 ///< m, top plate x position

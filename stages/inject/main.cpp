@@ -8,6 +8,7 @@
 // Snapshots for analysis: <stem>-start.h5 (P = 0), <stem>-creep-<kPa>kPa.h5 (end of the
 // pressure levels in snapshot_pressures), <stem>-rupture.h5 (at the trigger).
 #include "core/errors.hpp"
+#include "dem/analysis_slip_onset.hpp"
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
 #include "dem/overlap_check.hpp"
@@ -45,6 +46,36 @@ struct InjectState {
   double& snapshots() { return v[7]; }
   double& started() { return v[8]; }
 };
+
+/// The onset of fast slip read from the whole series (a resumed run has it all): the
+/// pressure at fixed slip velocities, and where the velocity leaves the creep by a factor
+/// kOnsetFactor (dem/analysis_slip_onset.hpp). Attributes are left out when not reached.
+void record_slip_onset(const TimeSeries& series, CheckpointInfo& info) {
+  constexpr double kOnsetFactor = 10;
+  InjectionRows rows;
+  for (std::size_t r = 0; r < series.rows(); ++r) {
+    rows.time.push_back(series.at(r, "time"));
+    rows.imposed_pressure.push_back(series.at(r, "imposed_pressure"));
+    rows.mean_pore_pressure.push_back(series.at(r, "mean_pore_pressure"));
+    rows.slip_velocity.push_back(series.at(r, "slip_velocity"));
+  }
+  if (rows.time.empty()) return;
+  for (const auto& [name, v] : {std::pair{"critical_pressure_at_v0.05", 0.05},
+                                {"critical_pressure_at_v0.1", 0.1},
+                                {"critical_pressure_at_v0.2", 0.2}}) {
+    const SlipOnset t = slip_at_threshold(rows, v);
+    if (t.found) info.results[name] = t.imposed_pressure;
+  }
+  const SlipOnset o = slip_onset(rows, kOnsetFactor);
+  info.labels["onset_definition"] =
+      "slip velocity above 10 x the creep velocity (median of the completed levels' median "
+      "row velocities), log v interpolated between rows; pressures at that time";
+  if (!o.found) return;
+  info.results["onset_pore_pressure"] = o.mean_pore_pressure;
+  info.results["onset_imposed_pressure"] = o.imposed_pressure;
+  info.results["onset_time"] = o.time - rows.time.front();
+  info.results["onset_creep_velocity"] = o.creep_velocity;
+}
 
 } // namespace
 
@@ -150,6 +181,7 @@ int main(int argc, char** argv) {
                        {"slip", "m"},
                        {"slip_velocity", "m/s"},
                        {"porosity_gap", "1"},
+                       {"porosity_free_particles", "1"},
                        {"thickness", "m"},
                        {"contacts", "1"},
                        {"sliding_contacts", "1"},
@@ -181,6 +213,7 @@ int main(int argc, char** argv) {
                                  slip,
                                  last_velocity,
                                  ob.porosity_gap,
+                                 ob.porosity_free_particles,
                                  ob.gap,
                                  double(ob.contacts + ob.plate_contacts),
                                  double(ob.sliding),
@@ -247,6 +280,7 @@ int main(int argc, char** argv) {
     const std::int64_t steps = scene.clock.step - step0;
 
     if (st.fired() != 0) info.results["critical_pressure"] = st.critical_pressure();
+    record_slip_onset(series, info);
     info.results["final_imposed_pressure"] = applied(scene);
     info.results["slip"] = scene.plates[kTop].position.x() - st.start_slip();
     info.results["dt"] = scene.clock.dt;

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
                        {"normal_stress", "Pa"},
                        {"friction", "1"},
                        {"porosity_gap", "1"},
+                       {"porosity_free_particles", "1"},
                        {"porosity_band", "1"},
                        {"thickness", "m"},
                        {"top_plate_x", "m"},
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
                                  sigma,
                                  sigma > 0 ? tau / sigma : 0,
                                  ob.porosity_gap,
+                                 ob.porosity_free_particles,
                                  ob.porosity_band,
                                  ob.gap,
                                  s.plates[kTop].position.x(),
@@ -139,15 +141,15 @@ int main(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = scene.clock.step - step0;
     // Window means; if the run stopped on a guard, the last window's means, flagged.
+    SteadyStateParams window_params = ssp;
     steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
-                               column("shear_stress"), ssp);
+                               column("shear_stress"), window_params);
     if (steady.samples == 0) {
-      SteadyStateParams any = ssp;
-      any.min_strain = 0;
-      any.min_samples = 1;
-      any.window = std::min(ssp.window, std::max(strain_of(scene), 1e-12));
+      window_params.min_strain = 0;
+      window_params.min_samples = 1;
+      window_params.window = std::min(ssp.window, std::max(strain_of(scene), 1e-12));
       steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
-                                 column("shear_stress"), any);
+                                 column("shear_stress"), window_params);
     }
     const Observables ob = measure(scene, tan_phi, band);
     info.results["tau_ss"] = steady.shear_stress_mean;
@@ -159,6 +161,14 @@ int main(int argc, char** argv) {
     info.results["normal_stress"] = ob.normal_stress;
     info.results["dt"] = scene.clock.dt;
     info.labels["porosity_ss_definition"] = "1 - V_solid / (gap * Lx * Lz), window mean";
+    // The paper group's definition, over the same window: only the particles not glued to
+    // a plate count as solid (docs/validation.md, porosity).
+    info.results["porosity_free_particles_ss"] =
+        test_steady_state(column("shear_strain"), column("friction"),
+                          column("porosity_free_particles"), column("shear_stress"), window_params)
+            .porosity_mean;
+    info.labels["porosity_free_particles_ss_definition"] =
+        "1 - V_free / (gap * Lx * Lz), free = not glued to a plate, window mean";
     sim.save_state();
     series.save(scene);
     series.write_csv(sibling_path(o.out, "", ".csv"));
