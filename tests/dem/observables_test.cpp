@@ -17,8 +17,8 @@ double ball(double r) {
 // glued to the bottom plate with its centre at 0.5 mm, sphere 1 (r = 0.4 mm) glued to the
 // top with its centre at 2.6 mm, sphere 2 (r = 0.3 mm) free at mid-gap.
 Scene three_spheres() {
-  Scene s = testing::two_spheres(0.5e-3, 0.4e-3, Vec3(1e-3, 0.5e-3, 1e-3), Vec3(3e-3, 2.6e-3, 4e-3),
-                                 1e-2);
+  Scene s = gouge::testing::two_spheres(0.5e-3, 0.4e-3, Vec3(1e-3, 0.5e-3, 1e-3),
+                                        Vec3(3e-3, 2.6e-3, 4e-3), 1e-2);
   s.cell.size = Vec3(4e-3, 3e-3, 5e-3);
   s.plates[kBottom].position = Vec3(0, 0, 0);
   s.plates[kTop].position = Vec3(0, 3e-3, 0);
