@@ -57,6 +57,7 @@ void read_time(TableReader r, TimeParams& p) {
 void read_plate_servo(TableReader r, PlateServoParams& p) {
   p.gain = r.number("gain", p.gain, Range::positive());
   p.max_velocity = r.number("max_velocity", p.max_velocity, Range::positive());
+  p.integral_time = r.number("integral_time", p.integral_time, Range::non_negative());
   r.finish();
 }
 

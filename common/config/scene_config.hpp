@@ -35,6 +35,11 @@ struct TimeParams {                 // [time]
 struct PlateServoParams {    // [plate_servo], vertical servo of the top plate on sigma_n
   double gain = 0.5;         ///< m/s of plate velocity per unit relative stress error
   double max_velocity = 0.5; ///< m/s, cap of the plate's vertical speed
+  /// s; the integral part's time (v_I grows by gain · error · dt / integral_time each step),
+  /// which takes over the velocity a dilating layer needs so that the mean σ_n error goes
+  /// to zero; 0 = proportional only (dem/plate_control.hpp). 1e-4 s: damping ratio 1.6 on
+  /// the paper layer at gain 1 (stiffer or thinner layers and higher gains: more damped)
+  double integral_time = 1e-4;
 };
 
 struct OutputParams {               // [output]

@@ -2,8 +2,14 @@
 // - "plate_servo": vertical velocity from the normal-stress error (σ_n from the plate force);
 // - "plate_drive": constant velocity along x (drained shear);
 // - "shear_stress_servo": x velocity from the shear-stress error (creep test at constant τ).
-// The normal servo is proportional, v = clamp(gain · (σ − σ₀)/σ₀, ±v_max): the plate has no
-// inertia, so the gain sets the time constant H σ₀ / (M gain) of the layer's response.
+// The normal servo is proportional-integral on e = (σ − σ₀)/σ₀:
+// v = clamp(gain · e + v_I, ±v_max), dv_I/dt = gain · e / integral_time (integral_time = 0:
+// proportional only). The plate has no inertia, so the gain sets the time constant
+// 1/b = H σ₀ / (M gain) of the layer's response (M/H the layer's normal stiffness per area).
+// A proportional servo holds a layer that dilates at rate d only with the error e = d / gain
+// (1-3% at paper scale while the pore pressure rises); the integral takes that velocity over,
+// so the mean error goes to zero. Damping ratio sqrt(b · integral_time) / 2. The integral
+// is held while the output is at its cap (no wind-up).
 // The shear servo is proportional-integral on e = (τ₀ − τ)/τ₀:
 // v = clamp(gain · e + v_I, ±v_max), dv_I/dt = gain · e / integral_time. While the layer
 // carries τ₀ it creeps at the rate v_I settles to; once it cannot, e stays positive, v_I
@@ -31,18 +37,22 @@ struct NormalStressServoParams {
   double target_stress = 5e6; ///< Pa
   double gain = 0.5;          ///< m/s per unit relative error
   double max_velocity = 0.5;  ///< m/s
+  double integral_time = 0;   ///< s; 0: proportional only
 };
 
 class NormalStressServo final : public Effect {
 public:
-  explicit NormalStressServo(NormalStressServoParams p) : params_(p) {}
+  /// Restores the integral from scene.state["plate_servo"] when present.
+  NormalStressServo(NormalStressServoParams p, const Scene& scene);
   std::string_view name() const override { return "plate_servo"; }
   unsigned hooks() const override { return kBeforeIntegration; }
   void before_integration(Scene& scene) override;
+  void save_state(Scene& scene) const override;
   const NormalStressServoParams& params() const { return params_; }
 
 private:
   NormalStressServoParams params_;
+  double integral_velocity_ = 0; ///< m/s, v_I
 };
 
 struct PlateDriveParams {

@@ -28,8 +28,9 @@ std::unique_ptr<Effect> make_damping(const EffectContext& c) {
 }
 
 std::unique_ptr<Effect> make_plate_servo(const EffectContext& c) {
-  return std::make_unique<NormalStressServo>(NormalStressServoParams{
-      c.normal_stress, c.config.plate_servo.gain, c.config.plate_servo.max_velocity});
+  const auto& p = c.config.plate_servo;
+  return std::make_unique<NormalStressServo>(
+      NormalStressServoParams{c.normal_stress, p.gain, p.max_velocity, p.integral_time}, c.scene);
 }
 
 std::unique_ptr<Effect> make_plate_drive(const EffectContext& c) {

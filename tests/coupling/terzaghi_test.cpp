@@ -59,6 +59,7 @@
 // skeleton takes the load at once and squeezes the fluid: B = 4.7), when K_f
 // is half what it should be (B = 0.885 vs 0.941; twice as stiff is within
 // tolerance, B → 1), or when c_v is off by more than ~20-30% (U).
+#include "../support/stage_runner.hpp"
 #include "config/scene_config.hpp"
 #include "consolidation.hpp"
 #include "dem/contact_effect.hpp"
@@ -69,7 +70,6 @@
 #include "io/checkpoint.hpp"
 #include "pfv/permeability.hpp"
 #include "pfv/pfv_effect.hpp"
-#include "../support/stage_runner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -128,8 +128,8 @@ std::vector<std::unique_ptr<Effect>> dry_effects(const SceneConfig& cfg, const S
   cp.law.friction_angle_rad = cfg.material.friction_angle_rad;
   std::vector<std::unique_ptr<Effect>> e;
   e.push_back(std::make_unique<ContactEffect>(cp, s));
-  e.push_back(
-      std::make_unique<NormalStressServo>(NormalStressServoParams{target, kServoGain, kServoCap}));
+  e.push_back(std::make_unique<NormalStressServo>(
+      NormalStressServoParams{target, kServoGain, kServoCap}, s));
   if (damping > 0) e.push_back(std::make_unique<LocalDamping>(LocalDampingParams{damping}));
   return e;
 }
