@@ -115,6 +115,17 @@ void read_fluid(TableReader r, FluidParams& p) {
     r.fail("solve_precision", "must be \"double\" or \"mixed\", not \"" + precision + "\"");
   p.mixed_precision_solve = precision == "mixed";
   p.solve_tolerance = r.number("solve_tolerance", p.solve_tolerance, {0, 1e-6, false, true});
+  const std::string clamp =
+      r.string("conductance_clamp", p.yade_conductance_clamp ? "yade" : "none");
+  if (clamp != "none" && clamp != "yade")
+    r.fail("conductance_clamp", "must be \"none\" or \"yade\", not \"" + clamp + "\"");
+  p.yade_conductance_clamp = clamp == "yade";
+  p.conductance_clamp_min_ratio =
+      r.number("conductance_clamp_min_ratio", p.conductance_clamp_min_ratio, Range::non_negative());
+  p.conductance_clamp_max_ratio =
+      r.number("conductance_clamp_max_ratio", p.conductance_clamp_max_ratio, Range::positive());
+  if (p.conductance_clamp_max_ratio < p.conductance_clamp_min_ratio)
+    r.fail("conductance_clamp_max_ratio", "must be >= conductance_clamp_min_ratio");
   r.finish();
 }
 

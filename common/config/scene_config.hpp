@@ -85,6 +85,11 @@ struct FluidParams {                   // [fluid], the pfv effect
   /// the componentwise backward error is at most solve_tolerance.
   bool mixed_precision_solve = true;
   double solve_tolerance = 1e-8; ///< componentwise backward error of the mixed solve
+  /// [fluid].conductance_clamp: false ("none", the published model) or true ("yade":
+  /// YADE's clampKValues, every throat conductance into [min, max] ratio x globalK).
+  bool yade_conductance_clamp = false;
+  double conductance_clamp_min_ratio = 1e-4; ///< YADE's minKdivKmean
+  double conductance_clamp_max_ratio = 100;  ///< YADE's maxKdivKmean
 };
 
 struct ShearStressServoParams { // [shear_stress_servo], PI servo of the top plate's x velocity

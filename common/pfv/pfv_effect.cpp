@@ -25,13 +25,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-NetworkOptions network_options(const FluidParams& p) {
-  NetworkOptions o;
-  o.viscosity = p.viscosity;
-  o.min_fluid_fraction = p.min_fluid_fraction;
-  return o;
-}
-
 /// The packing as it is now, positions wrapped as the scene keeps them.
 MeshFrame reference_frame(const Scene& scene) {
   return mesh_frame_of(scene);

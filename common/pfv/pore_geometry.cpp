@@ -301,8 +301,10 @@ ThroatGeometry throat_geometry(const MeshFrame& f, const std::array<MeshVertex, 
     s_solid += surf[k];
     v_solid += r * surf[k] / 3.0;
   }
+  t.pore_volume = v_total - v_solid;
+  t.solid_surface = s_solid;
   if (s_solid > 0) {
-    t.hydraulic_radius = std::max(v_total - v_solid, min_fluid_fraction * v_total) / s_solid;
+    t.hydraulic_radius = std::max(t.pore_volume, min_fluid_fraction * v_total) / s_solid;
     for (int k = 0; k < 3; ++k)
       t.solid_share[k] = surf[k] / s_solid;
   }

@@ -59,6 +59,8 @@ struct ThroatGeometry {
   double fluid_area = 0;       ///< area minus the sphere sections, floored, m^2
   double hydraulic_radius = 0; ///< pore volume / solid surface of the throat region, m
   double length = 0;           ///< distance between the power centres (floored), m
+  double pore_volume = 0;      ///< fluid volume of the throat region (not floored), m^3
+  double solid_surface = 0;    ///< sphere surface inside the throat region, m^2
   std::array<std::int32_t, 3> particle{-1, -1, -1}; ///< facet spheres, -1 for a plate
   std::array<double, 3> section{};                  ///< r^2 theta / 2 of each facet sphere, m^2
   std::array<double, 3> solid_share{}; ///< share of the throat's solid surface, sums to 1

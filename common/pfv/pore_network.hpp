@@ -79,11 +79,19 @@ inline MeshFrame mesh_frame_of(const Scene& scene) {
   return f;
 }
 
+/// What YADE's conductance clamp (ConductanceClamp) did to the conductances below.
+struct ConductanceClampRecord {
+  double global_conductance = 0; ///< YADE's globalK, m^2 / (Pa s); 0 when the clamp is off
+  std::size_t raised = 0;        ///< throats raised to min_ratio globalK
+  std::size_t lowered = 0;       ///< throats lowered to max_ratio globalK
+};
+
 /// The pore network: one entry per real cell and per throat.
 struct PoreNetwork {
   PoreTopology topology;
   MeshFrame frame;         ///< positions at the remesh, where the geometry below was computed
   double viscosity = 1e-3; ///< Pa s, of the conductances below
+  ConductanceClampRecord clamp;
 
   // Per cell.
   std::vector<std::uint8_t> plate_mask; ///< bit k set: the cell has plate k as a vertex
@@ -102,7 +110,7 @@ struct PoreNetwork {
   std::vector<double> throat_fluid_area;                    ///< A_f, m^2
   std::vector<double> throat_hydraulic_radius;              ///< R_h, m
   std::vector<double> throat_length; ///< L between power centres (floored), m
-  std::vector<double> conductance;   ///< k = A_f R_h^2 / (2 mu L), m^3 / (Pa s)
+  std::vector<double> conductance;   ///< k = A_f R_h^2 / (2 mu L), m^3 / (Pa s), maybe clamped
   /// Per facet sphere: sphere section area r^2 theta / 2 (pressure part of SI eq. 9)
   /// and A_f times its share of the throat's solid surface (viscous drag part), m^2.
   std::vector<std::array<double, 3>> throat_section_area;

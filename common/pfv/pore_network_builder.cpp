@@ -64,6 +64,36 @@ void build_throats(PoreNetwork& net) {
   }
 }
 
+/// YADE's clampKValues (FlowBoundingSphere and PeriodicFlow::computePermeability, with
+/// its default permeabilityFactor 1): globalK = L_mean sum V_pore / (sum S_solid 8 mu),
+/// then max(min_ratio globalK, min(k, max_ratio globalK)) for every throat. YADE visits
+/// each facet from both of its cells, plate facets included; here each throat counts
+/// once, which leaves the mean and the ratio of the sums as they are. Sums in throat
+/// order: the same bits on any thread count.
+void clamp_conductances(PoreNetwork& net, const std::vector<double>& pore_volume,
+                        const std::vector<double>& solid_surface, const ConductanceClamp& c) {
+  const std::size_t nt = net.throat_count();
+  double length = 0, volume = 0, surface = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    length += net.throat_length[t];
+    volume += pore_volume[t];
+    surface += solid_surface[t];
+  }
+  if (nt == 0 || !(surface > 0)) return;
+  const double global = length / static_cast<double>(nt) * volume / (surface * 8 * net.viscosity);
+  const double low = c.min_ratio * global, high = c.max_ratio * global;
+  net.clamp.global_conductance = global;
+  for (double& k : net.conductance) {
+    if (k < low) {
+      k = low;
+      ++net.clamp.raised;
+    } else if (k > high) {
+      k = high;
+      ++net.clamp.lowered;
+    }
+  }
+}
+
 void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
   const auto& cells = net.topology.cells;
   const auto nc = static_cast<std::int64_t>(cells.size());
@@ -97,6 +127,9 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
   net.throat_drag_area.assign(nt, {0, 0, 0});
   // The facet index of each throat in its owner cell a.
   std::vector<std::int8_t> facet_of(nt, -1);
+  // The clamp's sums, per throat (the loop below is parallel).
+  std::vector<double> pore_volume(opt.clamp.enabled ? nt : 0),
+      solid_surface(opt.clamp.enabled ? nt : 0);
   for (std::int64_t c = 0; c < nc; ++c)
     for (int j = 0; j < 4; ++j)
       if (net.cell_throat[c][j] >= 0 && (net.cell_throat[c][j] & 1) == 0)
@@ -115,11 +148,17 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
     net.throat_hydraulic_radius[t] = g.hydraulic_radius;
     net.throat_length[t] = g.length;
     net.conductance[t] = throat_conductance(g, opt.viscosity);
+    if (opt.clamp.enabled) {
+      pore_volume[t] = g.pore_volume;
+      solid_surface[t] = g.solid_surface;
+    }
     for (int k = 0; k < 3; ++k) {
       net.throat_section_area[t][k] = g.section[k];
       net.throat_drag_area[t][k] = g.fluid_area * g.solid_share[k];
     }
   }
+
+  if (opt.clamp.enabled) clamp_conductances(net, pore_volume, solid_surface, opt.clamp);
 
   // Per particle, its facet slots in throat order (a fixed gather order).
   const std::size_t np = net.frame.position.size();
@@ -147,6 +186,16 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
 }
 
 } // namespace
+
+NetworkOptions network_options(const FluidParams& fluid) {
+  NetworkOptions o;
+  o.viscosity = fluid.viscosity;
+  o.min_fluid_fraction = fluid.min_fluid_fraction;
+  o.clamp.enabled = fluid.yade_conductance_clamp;
+  o.clamp.min_ratio = fluid.conductance_clamp_min_ratio;
+  o.clamp.max_ratio = fluid.conductance_clamp_max_ratio;
+  return o;
+}
 
 PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
                                NetworkBuildTimes* times) {

@@ -3,15 +3,32 @@
 // geometry and the conductances.
 #pragma once
 
+#include "config/scene_config.hpp"
 #include "pfv/pore_network.hpp"
 
 namespace gouge::pfv {
+
+/// YADE's conductance clamp (FlowEngine's clampKValues, on by default there; off here:
+/// docs/physics-notes.md, "YADE's conductance clamp"). After the conductances, the
+/// reference globalK = L_mean sum V_pore / (sum S_solid 8 mu) over every throat of the
+/// mesh (L the throat length, V_pore and S_solid the fluid volume and sphere surface
+/// of its region, as in R_h = V_pore / S_solid), then every conductance into
+/// [min_ratio, max_ratio] globalK; at every build, as YADE at every retriangulation.
+struct ConductanceClamp {
+  bool enabled = false;
+  double min_ratio = 1e-4; ///< YADE's minKdivKmean
+  double max_ratio = 100;  ///< YADE's maxKdivKmean
+};
 
 struct NetworkOptions {
   double viscosity = 1e-3;          ///< Pa s
   double min_fluid_fraction = 0.01; ///< floor of V_f / V_region and A_f / A
   double image_margin = 0;          ///< m; 0 = 2 largest diameters
+  ConductanceClamp clamp;
 };
+
+/// The options [fluid] sets: viscosity, min_fluid_fraction, conductance_clamp*.
+NetworkOptions network_options(const FluidParams& fluid);
 
 struct NetworkBuildTimes {
   double triangulation = 0; ///< s

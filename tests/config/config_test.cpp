@@ -94,3 +94,27 @@ TEST(Config, SolvePrecisionIsDoubleOrMixed) {
   EXPECT_NE(error_of(kGood, {"fluid.solve_tolerance=1e-3"}).find("[fluid] solve_tolerance"),
             std::string::npos);
 }
+
+// YADE's conductance clamp is off unless asked for by name, with YADE's ratios by
+// default; a wrong name, a negative ratio or an upper ratio below the lower one is
+// refused with the file, section and key.
+TEST(Config, ConductanceClampIsNoneOrYade) {
+  const SceneConfig d = parse_scene_config(kGood, "scene.toml", {});
+  EXPECT_FALSE(d.fluid.yade_conductance_clamp);
+  EXPECT_EQ(d.fluid.conductance_clamp_min_ratio, 1e-4);
+  EXPECT_EQ(d.fluid.conductance_clamp_max_ratio, 100.0);
+  const SceneConfig y = parse_scene_config(
+      kGood, "scene.toml",
+      {"fluid.conductance_clamp=\"yade\"", "fluid.conductance_clamp_max_ratio=50"});
+  EXPECT_TRUE(y.fluid.yade_conductance_clamp);
+  EXPECT_EQ(y.fluid.conductance_clamp_max_ratio, 50.0);
+  EXPECT_EQ(error_of(kGood, {"fluid.conductance_clamp=\"on\""}),
+            "scene.toml: [fluid] conductance_clamp: must be \"none\" or \"yade\", not \"on\"");
+  EXPECT_NE(error_of(kGood, {"fluid.conductance_clamp_min_ratio=-1"})
+                .find("scene.toml: [fluid] conductance_clamp_min_ratio: must be >= 0"),
+            std::string::npos);
+  EXPECT_EQ(
+      error_of(kGood,
+               {"fluid.conductance_clamp_min_ratio=1", "fluid.conductance_clamp_max_ratio=0.5"}),
+      "scene.toml: [fluid] conductance_clamp_max_ratio: must be >= conductance_clamp_min_ratio");
+}
