@@ -4,6 +4,7 @@
 #include "config/scene_config.hpp"
 #include "io/checkpoint.hpp"
 #include "pfv/permeability.hpp"
+#include "pfv/pfv_effect.hpp"
 #include "pfv/pore_network_builder.hpp"
 
 #include <gtest/gtest.h>
@@ -165,6 +166,20 @@ TEST(ConductanceClamp, YadeClampMakesPermeabilityDependOnGrainSize) {
   EXPECT_GT(gain[0.1], gain[1.0]);
   EXPECT_GT(gain[1.0], gain[10.0]);
   EXPECT_GE(gain[10.0], 1.0);
+}
+
+// The pfv effect builds its mesh from [fluid] (at its start and every remesh): with
+// "yade" its conductances are the clamped ones, the same bits as the network built
+// directly from network_options of the same parameters.
+TEST(ConductanceClamp, PfvEffectTakesTheClampFromFluid) {
+  const Scene scene = committed_packing();
+  FluidParams fluid;
+  fluid.yade_conductance_clamp = true;
+  const PfvEffect effect(fluid, scene);
+  const PoreNetwork direct = build_pore_network(mesh_frame_of(scene), network_options(fluid));
+  EXPECT_GT(effect.network().clamp.raised, 0u);
+  EXPECT_EQ(effect.network().clamp.global_conductance, direct.clamp.global_conductance);
+  EXPECT_EQ(effect.network().conductance, direct.conductance);
 }
 
 } // namespace
