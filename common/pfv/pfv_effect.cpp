@@ -19,6 +19,16 @@
 
 namespace gouge::pfv {
 
+NetworkOptions network_options(const FluidParams& fluid) {
+  NetworkOptions o;
+  o.viscosity = fluid.viscosity;
+  o.min_fluid_fraction = fluid.min_fluid_fraction;
+  o.clamp.enabled = fluid.yade_conductance_clamp;
+  o.clamp.min_ratio = fluid.conductance_clamp_min_ratio;
+  o.clamp.max_ratio = fluid.conductance_clamp_max_ratio;
+  return o;
+}
+
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

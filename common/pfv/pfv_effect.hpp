@@ -21,6 +21,7 @@
 #include "config/scene_config.hpp"
 #include "effects/effect.hpp"
 #include "pfv/pore_network.hpp"
+#include "pfv/pore_network_builder.hpp"
 #include "pfv/pressure_solver.hpp"
 #include "pfv/viscous_shear.hpp"
 
@@ -30,6 +31,11 @@
 #include <vector>
 
 namespace gouge::pfv {
+
+/// The pore-network options [fluid] sets (viscosity, min_fluid_fraction,
+/// conductance_clamp and its ratios): what this effect builds its mesh with, and
+/// what any other program building the network of a scene's config should use.
+NetworkOptions network_options(const FluidParams& fluid);
 
 /// Wall-clock seconds. The remesh figures are those of the latest remesh (with
 /// the factorization that follows it); the step figures are accumulated.

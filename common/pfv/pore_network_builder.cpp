@@ -187,16 +187,6 @@ void compute_geometry(PoreNetwork& net, const NetworkOptions& opt) {
 
 } // namespace
 
-NetworkOptions network_options(const FluidParams& fluid) {
-  NetworkOptions o;
-  o.viscosity = fluid.viscosity;
-  o.min_fluid_fraction = fluid.min_fluid_fraction;
-  o.clamp.enabled = fluid.yade_conductance_clamp;
-  o.clamp.min_ratio = fluid.conductance_clamp_min_ratio;
-  o.clamp.max_ratio = fluid.conductance_clamp_max_ratio;
-  return o;
-}
-
 PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
                                NetworkBuildTimes* times) {
   double margin = opt.image_margin;

@@ -3,7 +3,6 @@
 // geometry and the conductances.
 #pragma once
 
-#include "config/scene_config.hpp"
 #include "pfv/pore_network.hpp"
 
 namespace gouge::pfv {
@@ -24,11 +23,8 @@ struct NetworkOptions {
   double viscosity = 1e-3;          ///< Pa s
   double min_fluid_fraction = 0.01; ///< floor of V_f / V_region and A_f / A
   double image_margin = 0;          ///< m; 0 = 2 largest diameters
-  ConductanceClamp clamp;
+  ConductanceClamp clamp = {};      ///< off: the published conductances
 };
-
-/// The options [fluid] sets: viscosity, min_fluid_fraction, conductance_clamp*.
-NetworkOptions network_options(const FluidParams& fluid);
 
 struct NetworkBuildTimes {
   double triangulation = 0; ///< s
