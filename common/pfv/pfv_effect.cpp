@@ -19,17 +19,20 @@
 
 namespace gouge::pfv {
 
+NetworkOptions network_options(const FluidParams& fluid) {
+  NetworkOptions o;
+  o.viscosity = fluid.viscosity;
+  o.min_fluid_fraction = fluid.min_fluid_fraction;
+  o.clamp.enabled = fluid.yade_conductance_clamp;
+  o.clamp.min_ratio = fluid.conductance_clamp_min_ratio;
+  o.clamp.max_ratio = fluid.conductance_clamp_max_ratio;
+  return o;
+}
+
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-NetworkOptions network_options(const FluidParams& p) {
-  NetworkOptions o;
-  o.viscosity = p.viscosity;
-  o.min_fluid_fraction = p.min_fluid_fraction;
-  return o;
 }
 
 /// The packing as it is now, positions wrapped as the scene keeps them.
