@@ -23,7 +23,8 @@ FLAGS   := --config $(CONFIG_PATH) --threads $(THREADS) $(foreach s,$(SET),--set
 # Debian 12 packages the build and the tests need (installed only when missing).
 PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
             libsuitesparse-dev libhdf5-dev libvtk9-dev libgtest-dev libtomlplusplus-dev \
-            libcli11-dev libblas-dev libopenblas0-pthread
+            libcli11-dev libblas-dev libopenblas0-pthread \
+            slurm-wlm munge python3-h5py python3-matplotlib
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade python3-h5py
 
@@ -56,11 +57,7 @@ test: build
 comma := ,
 space := $(empty) $(empty)
 STAGES := generate compact shear inject post
-SECTIONS_generate := sample
-SECTIONS_compact  := sample material time plate_servo output compact post
-SECTIONS_shear    := material time plate_servo output compact shear post
-SECTIONS_inject   := material time plate_servo output compact fluid shear_stress_servo inject post
-SECTIONS_post     := material post
+include $(ROOT)/pipeline/stage-sections.mk
 STAMP = $(RUN)/.sections-$(1)
 section_list = $(subst $(space),$(comma),$(strip $(SECTIONS_$(1))))
 refresh_stamp = { $(BIN)/gouge-config $(FLAGS) --sections $(call section_list,$(1)) > $(call STAMP,$(1)).new \
