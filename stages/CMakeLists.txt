@@ -16,7 +16,8 @@ endforeach()
 # configure_file reruns on an edit of any of them.
 file(GLOB GOUGE_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sweep/gouge_sweep/*.py)
 foreach(src ${GOUGE_SWEEP_SOURCES})
-  configure_file(${src} ${CMAKE_BINARY_DIR}/share/gouge/python/gouge_sweep/ COPYONLY)
+  get_filename_component(name ${src} NAME)
+  configure_file(${src} ${CMAKE_BINARY_DIR}/share/gouge/python/gouge_sweep/${name} COPYONLY)
 endforeach()
 configure_file(sweep/gouge-sweep ${CMAKE_BINARY_DIR}/bin/gouge-sweep COPYONLY)
 configure_file(${CMAKE_SOURCE_DIR}/pipeline/stage-sections.mk

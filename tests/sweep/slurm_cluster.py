@@ -38,8 +38,8 @@ class SlurmCluster:
             return "(no log)"
 
     def _start(self, name, argv, log, ready):
-        out = open(self._path(log + ".out"), "w")
-        p = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT, env=self.env)
+        with open(self._path(log + ".out"), "w") as out:
+            p = subprocess.Popen(argv, stdout=out, stderr=subprocess.STDOUT, env=self.env)
         self.procs.append((name, p))
         deadline = time.time() + 30
         while time.time() < deadline:
@@ -62,7 +62,7 @@ class SlurmCluster:
     def _setup(self):
         for d in ("state", "spool", "munge"):
             os.makedirs(self._path(d))
-        os.chmod(self._path("munge"), 0o700)
+        os.chmod(self._path("munge"), 0o755)  # munged wants its socket's folder reachable
         key = self._path("munge", "munge.key")
         with open(key, "wb") as f:
             f.write(os.urandom(1024))

@@ -5,6 +5,7 @@ import argparse
 import json
 import os
 import sys
+import time
 
 from . import dag, local, slurm
 from .collect import collect
@@ -155,19 +156,38 @@ def _run(spec, levels, chains, out, args, bin_dir):
         local.run(out, levels, todo, launcher, spec.engine)
     else:
         try:
-            jobs = slurm.submit(out, levels, todo, launcher, spec.engine, q)
+            slurm.submit(out, levels, todo, launcher, spec.engine, q)
         except RuntimeError as e:
             raise SweepError(str(e))
         if not args.wait:
             print(f"[sweep] submitted {len(todo)} instances; `{PROGRAM} status {spec.path} "
                   f"--out {out}` follows them")
             return 0
-        slurm.wait(set(jobs), report=lambda _q: None)
+    if spec.engine.kind == "slurm" and args.wait:
+        _wait(spec, levels, out)
     rows = _status(spec, levels, out, args, quiet_done=True)
     codes = [r["exit_code"] for r in rows if r["state"] in ("failed", "interrupted")]
     hard = [c for c in codes if c not in (130, None)]
     return hard[0] if hard else (130 if codes else (0 if all(
         r["state"] == "done" for r in rows) else 1))
+
+
+def _wait(spec, levels, out, poll=2.0):
+    """Until no instance of the sweep is queued or running, printing the counts as they
+    change."""
+    last = None
+    while True:
+        states, _ = _states(spec, levels, out)
+        counts = {}
+        for st in states.values():
+            counts[st] = counts.get(st, 0) + 1
+        line = ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+        if line != last:
+            print(f"[sweep] {time.strftime('%H:%M:%S')} {line}", flush=True)
+            last = line
+        if not counts.get("queued") and not counts.get("running"):
+            return
+        time.sleep(poll)
 
 
 def main(argv, bin_dir):

@@ -143,14 +143,3 @@ def submit(out, levels, todo, launcher, engine, q):
                 job_of[i.name] = f"{array}_{t}"
                 _mark_submitted(out, i, f"{array}_{t}")
     return made
-
-
-def wait(jobs, poll=2.0, report=None):
-    """Until none of `jobs` (array ids) is queued or running."""
-    while True:
-        q = queue()
-        if not any(j.split("_")[0] in jobs for j in q):
-            return
-        if report:
-            report(q)
-        time.sleep(poll)

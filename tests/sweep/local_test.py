@@ -1,0 +1,174 @@
+#!/usr/bin/python3
+"""The local engine on the tiny study (configs/sweep-test.toml: 2 seeds x 2 ratios): every
+instance done, one row per point, the checkpoints bit-identical to running the stages by
+hand with the same --set flags (the stages are deterministic, DESIGN.md §3, so any
+difference is the sweep's doing), no two jobs on one core, only the injections rerun after
+an [inject] edit, and a failing instance stops only its dependents."""
+import csv
+import json
+import os
+import subprocess
+import tomllib
+import unittest
+
+import h5py
+
+from sweep_support import BASE, BIN, ENV, compare, read_table, sweep, temp_dir, \
+    test_spec_text, write
+
+# The attributes that name the config a run read (base + --set by hand, the instance's
+# normal form in the sweep), not what it computed.
+CONFIG_ATTRS = ["config_toml", "config_sha256", "config_file", "config_overrides"]
+TIMING_COLUMNS = {"fluid_solve_time [s]"}
+
+
+def csv_without_timings(checkpoint):
+    """The stage's CSV beside its checkpoint, without wall-clock columns."""
+    with open(checkpoint[:-3] + ".csv") as f:
+        rows = list(csv.reader(f))
+    keep = [i for i, h in enumerate(rows[0]) if h not in TIMING_COLUMNS]
+    return [[r[i] for i in keep] for r in rows]
+
+
+def literal(v):
+    return repr(v) if isinstance(v, float) else str(v)
+
+
+class LocalEngine(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = temp_dir("sweep-local")
+        cls.spec = write(os.path.join(cls.tmp, "sweep-test.toml"), test_spec_text())
+        cls.out = os.path.join(cls.tmp, "out")
+        cls.run_result = sweep("run", cls.spec, "--out", cls.out)
+
+    def status(self):
+        code, stdout, stderr = sweep("status", self.spec, "--out", self.out, "--json")
+        self.assertEqual(code, 0, stderr)
+        return json.loads(stdout)
+
+    def jobs(self):
+        with open(os.path.join(self.out, ".sweep", "slots", "jobs.log")) as f:
+            return [json.loads(line) for line in f]
+
+    def test_1_every_instance_done_and_one_row_per_point(self):
+        code, stdout, stderr = self.run_result
+        self.assertEqual(code, 0, stdout + stderr)
+        st = self.status()
+        self.assertEqual(len(st), 10)  # 2 generate, 2 compact, 2 shear, 4 inject
+        self.assertEqual({r["state"] for r in st}, {"done"}, st)
+        code, stdout, stderr = sweep("collect", self.spec, "--out", self.out)
+        self.assertEqual(code, 0, stderr)
+        table = read_table(os.path.join(self.out, "results.csv"))
+        header, rows = table[0], table[1:]
+        self.assertEqual(len(rows), 4)
+        for col in ("inject.shear_stress_ratio", "sample.seed", "critical_pressure", "mu_ss",
+                    "porosity_ss", "tau_ss", "shear_steps", "inject_steps"):
+            self.assertIn(col, header)
+        self.assertEqual(sorted((r[0], r[1]) for r in rows),
+                         [("0.6", "1"), ("0.6", "2"), ("0.8", "1"), ("0.8", "2")])
+        # Each seed's two points share one shear: the same mu_ss, bit for bit.
+        mu = header.index("mu_ss")
+        for seed in ("1", "2"):
+            self.assertEqual(len({r[mu] for r in rows if r[1] == seed}), 1)
+        for name in ("summary.csv", "results.png"):
+            self.assertTrue(os.path.getsize(os.path.join(self.out, name)) > 0, name)
+
+    def test_2_checkpoints_equal_the_stages_run_by_hand(self):
+        with open(self.spec, "rb") as f:
+            spec = tomllib.load(f)["sweep"]
+        sets = [f"{k}={literal(v)}" for k, v in spec["set"].items()] + ["sample.seed=1"]
+        with open(os.path.join(self.out, ".sweep", "points.json")) as f:
+            points = json.load(f)
+        hand = os.path.join(self.tmp, "hand")
+        os.makedirs(hand)
+
+        def stage(name, extra, inp=None, out=None):
+            argv = [os.path.join(BIN, f"gouge-{name}"), "--config", BASE, "--threads", "1",
+                    "--quiet", "--out", os.path.join(hand, out or f"{name}.h5")]
+            for s in sets + extra:
+                argv += ["--set", s]
+            if inp:
+                argv += ["--in", os.path.join(hand, inp)]
+            r = subprocess.run(argv, capture_output=True, text=True, env=ENV)
+            self.assertEqual(r.returncode, 0, r.stderr)
+
+        stage("generate", [])
+        stage("compact", [], "generate.h5")
+        stage("shear", [], "compact.h5")
+        for ratio in (0.6, 0.8):
+            mine = os.path.join(hand, f"r{ratio}")
+            os.makedirs(mine)  # inject names its snapshots after its output's stem
+            stage("inject", [f"inject.shear_stress_ratio={ratio}"], "shear.h5",
+                  os.path.join(mine, "inject.h5"))
+            point = next(p for p in points
+                         if p["seed"] == 1 and p["values"]["inject.shear_stress_ratio"] == ratio)
+            for inst in point["instances"]:
+                s = inst.split("-")[0]
+                a = os.path.join(mine if s == "inject" else hand, f"{s}.h5")
+                b = os.path.join(self.out, inst, f"{s}.h5")
+                # The time series (checkpoint and CSV) holds the fluid solve's wall time:
+                # it is compared column by column without that one.
+                code, text = compare(a, b, CONFIG_ATTRS + ["/time_series/rows"])
+                self.assertEqual(code, 0, f"{inst}:\n{text}")
+                if s != "generate":  # generate writes no time series
+                    self.assertEqual(csv_without_timings(a), csv_without_timings(b), inst)
+            with h5py.File(os.path.join(mine, "inject.h5")) as f:
+                pc = float(f.attrs["critical_pressure"])
+            table = read_table(os.path.join(self.out, "results.csv"))
+            row = next(r for r in table[1:] if r[0] == repr(ratio) and r[1] == "1")
+            self.assertEqual(row[table[0].index("critical_pressure")], repr(pc))
+
+    def test_3_no_two_jobs_share_a_core(self):
+        # Each job ran pinned to its slot's cores: jobs overlapping in time have disjoint
+        # cores, and jobs x threads never exceed the cores.
+        jobs = self.jobs()
+        self.assertEqual(len(jobs), 10)
+        cores = len(os.sched_getaffinity(0))
+        for a in jobs:  # the jobs running when a started
+            running = [b for b in jobs if b["start"] <= a["start"] < b["end"]]
+            self.assertLessEqual(sum(b["threads"] for b in running), cores, running)
+            used = [c for b in running for c in b["cpus"]]
+            self.assertEqual(len(used), len(set(used)), running)
+
+    def test_4_rerun_runs_nothing_then_only_the_changed_injections(self):
+        code, stdout, stderr = sweep("run", self.spec, "--out", self.out)
+        self.assertEqual(code, 0, stderr)
+        self.assertIn("nothing to run", stdout)
+        self.assertEqual(len(self.jobs()), 10)
+        edited = write(os.path.join(self.tmp, "edited.toml"), test_spec_text().replace(
+            '"inject.pressure_step" = 5e5', '"inject.pressure_step" = 4e5'))
+        code, stdout, stderr = sweep("run", edited, "--out", self.out)
+        self.assertEqual(code, 0, stdout + stderr)
+        again = self.jobs()[10:]
+        self.assertEqual(sorted(j["instance"].split("-")[0] for j in again), ["inject"] * 4)
+
+    def test_5_a_failed_instance_stops_only_its_dependents(self):
+        # [time] max_overlap_ratio = 1e-9 passes generate's loose packing into compact but
+        # makes shear refuse the compacted one (exit 1): its two injections never run; the
+        # other branch's shear and injections do.
+        text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
+            '"inject.shear_stress_ratio" = [0.6, 0.8]',
+            '"inject.shear_stress_ratio" = [0.6, 0.8]\n"time.max_overlap_ratio" = [0.2, 1e-9]')
+        spec = write(os.path.join(self.tmp, "failing.toml"), text)
+        out = os.path.join(self.tmp, "failing")
+        code, stdout, stderr = sweep("run", spec, "--out", out)
+        self.assertEqual(code, 1, stdout + stderr)
+        code, stdout, stderr = sweep("status", spec, "--out", out, "--json")
+        st = {(r["stage"], r["state"]): 0 for r in json.loads(stdout)}
+        for r in json.loads(stdout):
+            st[(r["stage"], r["state"])] += 1
+        self.assertEqual(st, {("generate", "done"): 1, ("compact", "done"): 2,
+                              ("shear", "done"): 1, ("shear", "failed"): 1,
+                              ("inject", "done"): 2, ("inject", "pending"): 2})
+        code, text, _ = sweep("status", spec, "--out", out)
+        self.assertIn("exit 1, log ", text)
+        self.assertIn("blocked: shear-", text)
+        # Run again: only the failed shear and its injections are planned.
+        code, stdout, stderr = sweep("plan", spec, "--out", out, "--json")
+        runs = {s: v["run"] for s, v in json.loads(stdout)["stages"].items()}
+        self.assertEqual(runs, {"generate": 0, "compact": 0, "shear": 1, "inject": 2})
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
