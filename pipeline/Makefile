@@ -4,6 +4,7 @@
 #   make -C pipeline CONFIG=configs/paper.toml  # the paper scene into runs/paper/
 #   make -C pipeline shear                    # rerun one stage (and what it needs)
 #   make -C pipeline -n                       # show the plan
+#   make -C pipeline sweep SWEEP=configs/sweep-demo.toml  # a study into runs/sweep-demo/
 # A stage reruns when its input checkpoint, its config sections or its program change.
 
 ROOT    := $(abspath $(dir $(lastword $(MAKEFILE_LIST)))/..)
@@ -28,7 +29,8 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade python3-h5py
 
-.PHONY: all deps bench-deps build test generate compact shear inject post clean-run bench-yade study
+.PHONY: all deps bench-deps build test generate compact shear inject post clean-run bench-yade study \
+        sweep
 all: post
 
 deps:
@@ -63,7 +65,7 @@ section_list = $(subst $(space),$(comma),$(strip $(SECTIONS_$(1))))
 refresh_stamp = { $(BIN)/gouge-config $(FLAGS) --sections $(call section_list,$(1)) > $(call STAMP,$(1)).new \
   || { rm -f $(call STAMP,$(1)).new; false; }; } && { cmp -s $(call STAMP,$(1)).new $(call STAMP,$(1)) && rm $(call STAMP,$(1)).new || mv $(call STAMP,$(1)).new $(call STAMP,$(1)); }
 ifneq ($(wildcard $(BIN)/gouge-config),)
-ifneq ($(filter-out deps bench-deps build test clean-run bench-yade,$(or $(MAKECMDGOALS),all)),)
+ifneq ($(filter-out deps bench-deps build test clean-run bench-yade sweep,$(or $(MAKECMDGOALS),all)),)
 STAMP_STATUS := $(shell mkdir -p $(RUN) && { $(foreach s,$(STAGES),$(call refresh_stamp,$(s)) &&) true; } 2>&1 || echo FAILED)
 ifneq ($(findstring FAILED,$(STAMP_STATUS)),)
 $(error $(filter-out FAILED,$(STAMP_STATUS)))
@@ -113,6 +115,20 @@ study: $(RUN)/shear.h5 $(BIN)/gouge-study
 
 clean-run:
 	rm -rf $(RUN)
+
+# --- studies (issue 24, docs/sweeps.md): gouge-sweep plans, runs and collects a sweep spec
+# into SWEEP_OUT: the points' shared stage instances, results.csv, summary.csv, results.png.
+# Local engine by default (make -j, cores / cpus_per_task jobs, each pinned to its cores);
+# a spec with engine kind "slurm" (or SWEEP_FLAGS=--engine=slurm) submits job arrays and
+# waits for them. Rerunning runs only what is missing, failed or changed.
+SWEEP       ?= configs/sweep-demo.toml
+SWEEP_OUT   ?= $(ROOT)/runs/$(basename $(notdir $(SWEEP)))
+SWEEP_FLAGS ?=
+SWEEP_ARGS   = $(call root_path,$(SWEEP)) --out $(call root_path,$(SWEEP_OUT)) $(SWEEP_FLAGS)
+sweep: build
+	$(BIN)/gouge-sweep plan $(SWEEP_ARGS)
+	$(BIN)/gouge-sweep run $(SWEEP_ARGS) --wait
+	$(BIN)/gouge-sweep collect $(SWEEP_ARGS)
 
 # --- YADE side-by-side benchmark (never part of `test` or CI): gouge's bench-dem_shear,
 # bench-pfv and gouge-inject against YADE 2023.02a (Debian's `yade`) on the same

@@ -13,8 +13,8 @@ import unittest
 
 import h5py
 
-from sweep_support import BASE, BIN, ENV, compare, read_table, sweep, temp_dir, \
-    test_spec_text, write
+from sweep_support import BASE, BIN, ENV, FAILING_STATES, compare, failing_spec_text, \
+    read_table, state_counts, sweep, temp_dir, test_spec_text, write
 
 # The attributes that name the config a run read (base + --set by hand, the instance's
 # normal form in the sweep), not what it computed.
@@ -144,23 +144,13 @@ class LocalEngine(unittest.TestCase):
         self.assertEqual(sorted(j["instance"].split("-")[0] for j in again), ["inject"] * 4)
 
     def test_5_a_failed_instance_stops_only_its_dependents(self):
-        # [time] max_overlap_ratio = 1e-9 passes generate's loose packing into compact but
-        # makes shear refuse the compacted one (exit 1): its two injections never run; the
-        # other branch's shear and injections do.
-        text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
-            '"inject.shear_stress_ratio" = [0.6, 0.8]',
-            '"inject.shear_stress_ratio" = [0.6, 0.8]\n"time.max_overlap_ratio" = [0.2, 1e-9]')
+        text = failing_spec_text()  # one shear fails (exit 1)
         spec = write(os.path.join(self.tmp, "failing.toml"), text)
         out = os.path.join(self.tmp, "failing")
         code, stdout, stderr = sweep("run", spec, "--out", out)
         self.assertEqual(code, 1, stdout + stderr)
         code, stdout, stderr = sweep("status", spec, "--out", out, "--json")
-        st = {(r["stage"], r["state"]): 0 for r in json.loads(stdout)}
-        for r in json.loads(stdout):
-            st[(r["stage"], r["state"])] += 1
-        self.assertEqual(st, {("generate", "done"): 1, ("compact", "done"): 2,
-                              ("shear", "done"): 1, ("shear", "failed"): 1,
-                              ("inject", "done"): 2, ("inject", "pending"): 2})
+        self.assertEqual(state_counts(json.loads(stdout)), FAILING_STATES)
         code, text, _ = sweep("status", spec, "--out", out)
         self.assertIn("exit 1, log ", text)
         self.assertIn("blocked: shear-", text)

@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """A single-node Slurm on localhost for the sweep tests: munged, slurmctld -D and slurmd -D
 started in a temporary folder with private ports and files, stopped by their process ids."""
 import os
@@ -138,3 +139,14 @@ PartitionName=debug Nodes={host} Default=YES MaxTime=INFINITE State=UP
         self.procs = []
         shutil.rmtree(self.dir, ignore_errors=True)
         return False
+
+
+if __name__ == "__main__":
+    # slurm_cluster.py COMMAND...: run COMMAND with SLURM_CONF pointing at a temporary
+    # single-node Slurm on localhost (as root), then stop it. For trying the Slurm engine:
+    #   tests/sweep/slurm_cluster.py sh -c 'build/bin/gouge-sweep run SPEC --engine slurm --wait'
+    import sys
+    if len(sys.argv) < 2:
+        sys.exit("usage: slurm_cluster.py COMMAND [ARGS...]")
+    with SlurmCluster() as cluster:
+        sys.exit(subprocess.run(sys.argv[1:], env=cluster.env).returncode)

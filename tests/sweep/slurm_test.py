@@ -13,7 +13,8 @@ import time
 import unittest
 
 from slurm_cluster import SlurmCluster
-from sweep_support import BIN, ENV, compare, read_table, sweep, temp_dir, test_spec_text, write
+from sweep_support import BIN, ENV, FAILING_STATES, compare, failing_spec_text, read_table, \
+    state_counts, sweep, temp_dir, test_spec_text, write
 
 
 class SlurmEngine(unittest.TestCase):
@@ -39,12 +40,6 @@ class SlurmEngine(unittest.TestCase):
                                           "--json")
         self.assertEqual(code, 0, stderr)
         return json.loads(stdout)
-
-    def counts(self, rows):
-        c = {}
-        for r in rows:
-            c[(r["stage"], r["state"])] = c.get((r["stage"], r["state"]), 0) + 1
-        return c
 
     def test_1_the_same_table_as_the_local_engine(self):
         code, stdout, stderr = self.sweep("run", self.spec, "--out", self.local)
@@ -74,18 +69,13 @@ class SlurmEngine(unittest.TestCase):
             self.assertIn(f"job {shear['job']}", f.read())
 
     def test_2_a_failed_instance_stops_only_its_dependents(self):
-        # As in local_test: max_overlap_ratio = 1e-9 makes one shear refuse its input.
-        text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
-            '"inject.shear_stress_ratio" = [0.6, 0.8]',
-            '"inject.shear_stress_ratio" = [0.6, 0.8]\n"time.max_overlap_ratio" = [0.2, 1e-9]')
+        text = failing_spec_text()  # one shear fails (exit 1)
         spec = write(os.path.join(self.tmp, "failing.toml"), text)
         out = os.path.join(self.tmp, "failing")
         code, stdout, stderr = self.sweep("run", spec, "--out", out, "--engine", "slurm",
                                           "--wait")
         self.assertEqual(code, 1, stdout + stderr)
-        want = {("generate", "done"): 1, ("compact", "done"): 2, ("shear", "done"): 1,
-                ("shear", "failed"): 1, ("inject", "done"): 2, ("inject", "pending"): 2}
-        self.assertEqual(self.counts(self.states(spec, out)), want)
+        self.assertEqual(state_counts(self.states(spec, out)), FAILING_STATES)
         code, text, _ = self.sweep("status", spec, "--out", out, "--engine", "slurm")
         self.assertIn("exit 1, log ", text)
         self.assertIn("blocked: shear-", text)
@@ -97,7 +87,7 @@ class SlurmEngine(unittest.TestCase):
         self.assertIn("shear: array", stdout)
         self.assertNotIn("compact: array", stdout)
         self.assertNotIn("generate: array", stdout)
-        self.assertEqual(self.counts(self.states(spec, out)), want)
+        self.assertEqual(state_counts(self.states(spec, out)), FAILING_STATES)
         failed = next(r for r in self.states(spec, out) if r["state"] == "failed")
         with open(os.path.join(out, failed["instance"], "status.json")) as f:
             self.assertEqual(json.load(f)["attempts"], 2)

@@ -58,3 +58,25 @@ def compare(a, b, ignore=()):
         argv += ["--ignore", name]
     r = subprocess.run(argv, capture_output=True, text=True, env=ENV)
     return r.returncode, r.stdout + r.stderr
+
+
+def failing_spec_text():
+    """One seed, 2 ratios x [time] max_overlap_ratio 0.2 and 1e-9: the tiny value passes
+    generate's loose packing into compact but makes shear refuse the compacted one (exit 1),
+    so one shear fails and its two injections never run; the other branch runs to the end."""
+    return test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
+        '"inject.shear_stress_ratio" = [0.6, 0.8]',
+        '"inject.shear_stress_ratio" = [0.6, 0.8]\n"time.max_overlap_ratio" = [0.2, 1e-9]')
+
+
+# The instance states failing_spec_text() leaves, by (stage, state).
+FAILING_STATES = {("generate", "done"): 1, ("compact", "done"): 2, ("shear", "done"): 1,
+                  ("shear", "failed"): 1, ("inject", "done"): 2, ("inject", "pending"): 2}
+
+
+def state_counts(rows):
+    """`status --json` rows counted by (stage, state)."""
+    c = {}
+    for r in rows:
+        c[(r["stage"], r["state"])] = c.get((r["stage"], r["state"]), 0) + 1
+    return c

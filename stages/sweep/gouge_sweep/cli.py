@@ -67,7 +67,11 @@ def _queue(spec):
 
 
 def _plan(spec, levels, chains, out, args):
-    q = _queue(spec) if os.path.isdir(out) else None
+    try:
+        q = _queue(spec) if os.path.isdir(out) else None
+    except RuntimeError as e:  # no cluster here: plan from the status files alone
+        print(f"[sweep] {e}: queued and running jobs are not shown", file=sys.stderr)
+        q = None
     todo = dag.needs_run(out, levels, q) if os.path.isdir(out) else {
         i.name for insts in levels.values() for i in insts}
     if args.json:
