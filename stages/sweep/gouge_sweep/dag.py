@@ -59,6 +59,21 @@ class Config:
                 self.cache[key] = (False, msg.replace("gouge-config: error: ", ""))
         return self.cache[key]
 
+    def sections(self, sets):
+        """(ok, {section: its text}) from one call: gouge-config prints each top-level
+        table (and its subtables) as one block under its [header], in sorted order."""
+        ok, text = self.normal_form(sets, [])
+        if not ok:
+            return ok, text
+        blocks, name = {}, None
+        for line in text.splitlines(keepends=True):
+            m = re.match(r"\[\[?\s*([A-Za-z0-9_-]+)", line)
+            if m:
+                name = m.group(1)
+            if name is not None:
+                blocks[name] = blocks.get(name, "") + line
+        return True, {n: b.strip("\n") + "\n" for n, b in blocks.items()}
+
     def base_seed(self):
         import tomllib
         ok, text = self.normal_form([], ["sample"])
@@ -122,17 +137,18 @@ def build(spec, sections, cfg):
     chains = []
     for i, p in enumerate(spec.points):
         sets = p.sets(spec.common)
+        ok, blocks = cfg.sections(sets)
+        if not ok:
+            where = ", ".join(f"{k} = {v}" for k, v in p.values.items())
+            raise SweepError(f"{spec.path}: the point ({where}{', ' if where else ''}"
+                             f"sample.seed = {p.seed}): {blocks}")
         up = None
         chain = []
-        read = []
+        read = set()
         for stage in spec.stages:
-            read += [s for s in sections[stage] if s not in read]
-            ok, own = cfg.normal_form(sets, sections[stage])
-            ok2, full = cfg.normal_form(sets, read) if ok else (ok, own)
-            if not (ok and ok2):
-                where = ", ".join(f"{k} = {v}" for k, v in p.values.items())
-                raise SweepError(f"{spec.path}: the point ({where}{', ' if where else ''}"
-                                 f"sample.seed = {p.seed}): {own if not ok else full}")
+            read |= set(sections[stage])
+            own = "\n".join(b for n, b in blocks.items() if n in sections[stage])
+            full = "\n".join(b for n, b in blocks.items() if n in read)
             h = hashlib.sha256(f"{stage}\n{up.hash if up else ''}\n{own}".encode()).hexdigest()
             name = f"{stage}-{h[:12]}"
             inst = by_name.get(name)
