@@ -98,9 +98,14 @@ def run_instance(inst_dir, bin_dir, slot_dir=None, slots=0):
     wall = t1 - t0 + (before.get("wall_s", 0.0) if resume else 0.0)
     _write_json(status_path, dict(common, state="exited", exit_code=rc, wall_s=wall,
                                   finished=t1))
+    name = os.path.basename(os.path.normpath(inst_dir))
+    outcome = {0: "done", 130: "interrupted (resumable)"}.get(rc, "failed")
+    print(f"[sweep] {name}: {outcome}, exit {rc}, {t1 - t0:.1f} s on cpus "
+          f"{','.join(map(str, cpus))}" + ("" if rc == 0 else
+                                          f"; log {os.path.join(inst_dir, 'log')}"), flush=True)
     if slot_dir:
         with open(os.path.join(slot_dir, JOBS_LOG), "a") as f:
-            f.write(json.dumps({"instance": os.path.basename(os.path.normpath(inst_dir)),
+            f.write(json.dumps({"instance": name,
                                 "start": t0, "end": t1, "slot": slot, "cpus": cpus,
                                 "threads": threads, "exit_code": rc}) + "\n")
         lock.close()
