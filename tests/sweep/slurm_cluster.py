@@ -128,6 +128,18 @@ PartitionName=debug Nodes={host} Default=YES MaxTime=INFINITE State=UP
                          ("slurmctld.log", "slurmd.log", "munged.log"))
 
     def __exit__(self, *exc):
+        # Jobs still queued or running (a test that failed half-way) are cancelled and
+        # waited for first: stopping slurmd under a running job would orphan its slurmstepd.
+        if any(n == "slurmd" and p.poll() is None for n, p in self.procs):
+            subprocess.run(["scancel", "--full", "-u", str(os.getuid())], env=self.env,
+                           capture_output=True)
+            deadline = time.time() + 40
+            while time.time() < deadline:
+                r = subprocess.run(["squeue", "-h"], env=self.env, capture_output=True,
+                                   text=True)
+                if r.returncode != 0 or not r.stdout.strip():
+                    break
+                time.sleep(1)
         for name, p in reversed(self.procs):
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
