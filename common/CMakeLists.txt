@@ -11,7 +11,7 @@ target_compile_definitions(gouge_common PUBLIC CGAL_DISABLE_ROUNDING_MATH_CHECK)
 target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
                       tomlplusplus::tomlplusplus CLI11::CLI11 CGAL::CGAL
                       ${HDF5_C_LIBRARIES} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY} BLAS::BLAS
-                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOImage)
+                      VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
 # The AVX2 and AVX-512 kernels (core/simd_lanes.hpp) are chosen at run time, so only their
 # own files may use those instructions; no FMA contraction, so their lanes round exactly as the SSE2 path's.

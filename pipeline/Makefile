@@ -23,7 +23,8 @@ FLAGS   := --config $(CONFIG_PATH) --threads $(THREADS) $(foreach s,$(SET),--set
 # Debian 12 packages the build and the tests need (installed only when missing).
 PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev \
             libsuitesparse-dev libhdf5-dev libvtk9-dev libgtest-dev libtomlplusplus-dev \
-            libcli11-dev libblas-dev libopenblas0-pthread
+            libcli11-dev libblas-dev libopenblas0-pthread \
+            python3-matplotlib python3-h5py python3-numpy
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade python3-h5py
 
@@ -98,8 +99,20 @@ $(RUN)/shear.h5: $(RUN)/compact.h5 $(call STAMP,shear) $(BIN)/gouge-shear
 $(RUN)/inject.h5: $(RUN)/shear.h5 $(call STAMP,inject) $(BIN)/gouge-inject
 	$(BIN)/gouge-inject $(FLAGS) --in $< --out $@
 
-$(RUN)/post/.done: $(RUN)/inject.h5 $(call STAMP,post) $(BIN)/gouge-post
+# gouge-post writes the VTK files, then the figure scripts (docs/figures.md) the PNGs; the
+# slice figures need the creep and rupture snapshots (an injection that never slipped has none).
+PYTHON  := /usr/bin/python3
+FIG     := $(ROOT)/scripts/figures
+FIG_SCRIPTS := $(wildcard $(FIG)/*.py)
+$(RUN)/post/.done: $(RUN)/inject.h5 $(call STAMP,post) $(BIN)/gouge-post $(FIG_SCRIPTS)
 	$(BIN)/gouge-post $(FLAGS) --in $< --out $(RUN)/post
+	@if ls $(RUN)/inject-creep-*kPa.h5 > /dev/null 2>&1 && [ -f $(RUN)/inject-rupture.h5 ]; then \
+	  echo "$(PYTHON) $(FIG)/slices.py --stem $(RUN)/inject --out $(RUN)/post"; \
+	  $(PYTHON) $(FIG)/slices.py --stem $(RUN)/inject --out $(RUN)/post; \
+	else echo "post: no creep or rupture snapshot beside $(RUN)/inject.h5: no slice figures"; fi
+	$(PYTHON) $(FIG)/injection_series.py $(RUN)/inject.csv --out $(RUN)/post/injection-series.png \
+	  --snapshots $$(ls $(RUN)/inject-start.h5 $(RUN)/inject-creep-*kPa.h5 $(RUN)/inject-rupture.h5 2>/dev/null)
+	$(PYTHON) $(FIG)/shear_series.py $(RUN)/shear.csv --out $(RUN)/post/shear-series.png
 	@touch $@
 
 $(BIN)/%: | build ;
@@ -113,6 +126,7 @@ STUDY_FLAGS ?=
 study: $(RUN)/shear.h5 $(BIN)/gouge-study
 	$(BIN)/gouge-study $(FLAGS) --compact $(RUN)/compact.h5 --shear $(RUN)/shear.h5 \
 	  --work $(RUN)/study --out $(call root_path,$(STUDY_OUT)) $(STUDY_FLAGS)
+	$(PYTHON) $(FIG)/study.py $(call root_path,$(STUDY_OUT))/study.csv
 
 clean-run:
 	rm -rf $(RUN)

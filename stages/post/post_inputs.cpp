@@ -82,15 +82,4 @@ std::vector<PostInput> load_inputs(const std::vector<std::string>& paths) {
   return inputs;
 }
 
-std::vector<std::string> series_csv_paths(const std::vector<PostInput>& inputs) {
-  std::set<std::string> out;
-  std::set<fs::path> dirs;
-  for (const auto& in : inputs)
-    dirs.insert(fs::absolute(in.path).parent_path());
-  for (const auto& d : dirs)
-    for (const auto& e : fs::directory_iterator(d))
-      if (e.is_regular_file() && e.path().extension() == ".csv") out.insert(e.path().string());
-  return {out.begin(), out.end()};
-}
-
 } // namespace gouge::post

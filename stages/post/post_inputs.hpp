@@ -25,7 +25,4 @@ std::vector<std::string> resolve_inputs(const std::vector<std::string>& given);
 /// Reads every checkpoint; throws UserError for an unreadable one or two with one name.
 std::vector<PostInput> load_inputs(const std::vector<std::string>& paths);
 
-/// The stage CSVs in the folders of the inputs, sorted by path.
-std::vector<std::string> series_csv_paths(const std::vector<PostInput>& inputs);
-
 } // namespace gouge::post

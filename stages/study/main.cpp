@@ -277,7 +277,8 @@ int main(int argc, char** argv) {
     const std::filesystem::path cp(o.config);
     const std::string scene = (cp.parent_path().filename() / cp.filename()).string();
     write_study(o.out, scene + (o.set.empty() ? "" : " with overrides"), reports);
-    std::printf("gouge-study: wrote %s/study.md, study.csv and %zu figures\n", o.out.c_str(),
-                reports.size());
+    std::printf("gouge-study: wrote %s/study.md and study.csv (%zu knobs; their figures: "
+                "scripts/figures/study.py)\n",
+                o.out.c_str(), reports.size());
   });
 }

@@ -1,5 +1,6 @@
-// The study's outputs: one CSV row and one Markdown table line per run, and per knob a
-// PNG of each error against the run's wall time (points labelled with the knob value).
+// The study's outputs: one CSV row and one Markdown table line per run; study.md links
+// per knob <knob>.png, each error against the run's wall time, which
+// scripts/figures/study.py draws from study.csv.
 #pragma once
 
 #include "study_runs.hpp"
@@ -24,7 +25,7 @@ struct KnobReport {
   std::vector<RunResult> runs;
 };
 
-/// Writes <dir>/study.csv, <dir>/study.md and <dir>/<knob>.png (atomically).
+/// Writes <dir>/study.csv and <dir>/study.md (atomically).
 void write_study(const std::string& dir, const std::string& scene,
                  const std::vector<KnobReport>& knobs);
 

@@ -1,7 +1,8 @@
 // gouge-post end to end: its VTK files, opened with VTK's own readers, against the
 // checkpoints they came from (counts, slice thickness, the sliding criterion and the
 // plate band, force normalisation over all the stages given, displacement), the PVD
-// series, the PNG figures, the default inputs, and bad input.
+// series, the default inputs, and bad input. It writes no PNG: the figures are the
+// scripts' (figure_scripts_test.cpp).
 #include "config/scene_config.hpp"
 #include "dem/analysis_slice.hpp"
 #include "dem/linear_coulomb_contact.hpp"
@@ -14,9 +15,7 @@
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
-#include <vtkImageData.h>
 #include <vtkNew.h>
-#include <vtkPNGReader.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
@@ -104,7 +103,8 @@ TEST(PostOutputs, CountsMatchTheCheckpoint) {
   EXPECT_EQ(f.data->GetNumberOfLines(), vtkIdType(particle_contact_count(s)));
   EXPECT_GT(f.data->GetNumberOfLines(), 0);
   EXPECT_FALSE(fs::exists(dir / "post/compact-pressure.vtu"));
-  EXPECT_TRUE(fs::exists(dir / "post/compact-series.png")); // compact.csv beside the input
+  for (const auto& e : fs::directory_iterator(dir / "post"))
+    EXPECT_NE(e.path().extension(), ".png") << e.path(); // the figure scripts draw those
 }
 
 // With a slab of 3 mean diameters (thinner than the 0.66 mm cell), the slice file holds
@@ -251,31 +251,6 @@ TEST(PostOutputs, PressureFieldWhereTheCheckpointHasFluid) {
   for (vtkIdType k = 0; k < p->GetNumberOfTuples(); ++k)
     EXPECT_EQ(p->GetTuple1(k), 0.0);
   EXPECT_TRUE(fs::exists(dir / "post/pressure.pvd"));
-}
-
-// The figures are PNGs VTK can read, of a plausible size, and not blank: the rotation
-// figure of a sheared-free compacted sample still shows particles (non-white pixels).
-TEST(PostOutputs, FiguresArePngsWithContent) {
-  const auto dir = scratch_dir();
-  const auto in = compacted(dir);
-  ASSERT_EQ(run_program("post", "--in " + in + " --out " + (dir / "post").string(), dir).exit_code,
-            0); // no --config: the checkpoint's own
-  for (const char* name : {"compact-rotation.png", "compact-forces.png", "compact-sliding.png",
-                           "compact-series.png"}) {
-    vtkNew<vtkPNGReader> reader;
-    reader->SetFileName((dir / "post" / name).c_str());
-    reader->Update();
-    vtkImageData* img = reader->GetOutput();
-    int dims[3];
-    img->GetDimensions(dims);
-    EXPECT_GT(dims[0], 400) << name;
-    EXPECT_GT(dims[1], 400) << name;
-    std::size_t dark = 0;
-    for (int y = 0; y < dims[1]; y += 3)
-      for (int x = 0; x < dims[0]; x += 3)
-        dark += img->GetScalarComponentAsDouble(x, y, 0, 0) < 128;
-    EXPECT_GT(dark, 100u) << name;
-  }
 }
 
 // A folder stands for its injection snapshots, in test order: start, creep by pressure
