@@ -57,7 +57,7 @@ def main():
         ax[3].semilogy(t[neg], -v[neg], color="tab:orange", marker="o", ms=3, lw=0, mfc="none",
                        label="|v|, v < 0 (plate running back)")
     ax[3].semilogy(t[v != 0], np.abs(v[v != 0]), color="tab:orange", lw=0.6, alpha=0.5)
-    ax[3].set_ylabel("slip velocity [m/s]")
+    ax[3].set_ylabel("|slip velocity| [m/s]")
     ax[3].set_xlabel("time since injection start [ms]")
     ax[3].legend(loc="lower right", fontsize=8)
 
