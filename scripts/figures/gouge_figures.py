@@ -34,12 +34,30 @@ def run(main):
     except FigureError as e:
         print(f"{prog}: error: {e}", file=sys.stderr)
         sys.exit(1)
+    except OSError as e:  # a folder that cannot be written, a full disk
+        print(f"{prog}: error: {e.filename or ''}: {e.strerror or e}", file=sys.stderr)
+        sys.exit(1)
+
+
+class _Help(argparse.RawDescriptionHelpFormatter):
+    """Help that shows an option's default only when it has a real one."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default not in (None, False, [], argparse.SUPPRESS) and "%(default)" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        """A bad flag is one line and exit 1, as for the stage programs."""
+        print(f"{self.prog}: error: {message} (see --help)", file=sys.stderr)
+        sys.exit(1)
 
 
 def parser(description):
-    return argparse.ArgumentParser(
-        description=description, formatter_class=argparse.ArgumentDefaultsHelpFormatter
-    )
+    return _Parser(description=description, formatter_class=_Help)
 
 
 def stem(path):

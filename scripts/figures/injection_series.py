@@ -18,11 +18,12 @@ COLUMNS = ("time", "imposed_pressure", "mean_pore_pressure", "shear_stress", "no
 
 
 def main():
-    p = gf.parser(__doc__.split("\n\n")[0])
+    p = gf.parser(__doc__)
     p.add_argument("csv", help="gouge-inject's time series (inject.csv)")
     p.add_argument("--out", required=True, help="the PNG to write")
     p.add_argument("--snapshots", nargs="*", default=[], help="checkpoints whose times to mark")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--title", help="the figure's title (default: 'Injection: <CSV file stem>')")
+    p.add_argument("--quiet", action="store_true", help="no line per file written")
     args = p.parse_args()
     s = gf.Series(args.csv)
     s.require(*COLUMNS)
@@ -31,7 +32,7 @@ def main():
     t = (s["time"] - t0) * 1e3  # ms
 
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True, constrained_layout=True)
-    fig.suptitle(f"Injection: {gf.stem(args.csv)}", fontsize=11)
+    fig.suptitle(args.title or f"Injection: {gf.stem(args.csv)}", fontsize=11)
     # A row reports the pressure the steps before it imposed: a staircase drawn 'steps-pre'.
     ax[0].plot(t, s["imposed_pressure"] * gf.MPA, drawstyle="steps-pre", color="k", lw=1.2,
                label="imposed (inlet)")

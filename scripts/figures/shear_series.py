@@ -8,17 +8,18 @@ import matplotlib.pyplot as plt
 
 
 def main():
-    p = gf.parser(__doc__.split("\n\n")[0])
+    p = gf.parser(__doc__)
     p.add_argument("csv", help="gouge-shear's time series (shear.csv)")
     p.add_argument("--out", required=True, help="the PNG to write")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--title", help="the figure's title (default: 'Shear: <CSV file stem>')")
+    p.add_argument("--quiet", action="store_true", help="no line per file written")
     args = p.parse_args()
     s = gf.Series(args.csv)
     s.require("shear_strain", "friction", "porosity_gap", "thickness")
     g = s["shear_strain"]
 
     fig, ax = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True)
-    fig.suptitle(f"Shear: {gf.stem(args.csv)}", fontsize=11)
+    fig.suptitle(args.title or f"Shear: {gf.stem(args.csv)}", fontsize=11)
     ax[0].plot(g, s["friction"], color="tab:red", lw=1.2)
     ax[0].set_ylabel("friction tau / sigma_n [1]")
     ax[1].plot(g, s["porosity_gap"], color="tab:blue", lw=1.2, label="gap (between the plates)")

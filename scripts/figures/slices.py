@@ -221,7 +221,7 @@ def sliding_figure(stages, titles, tan_phi, exclusion, path, quiet):
 
 
 def main():
-    p = gf.parser(__doc__.split("\n\n")[0])
+    p = gf.parser(__doc__)
     p.add_argument("files", nargs="*", help="start, creep and rupture checkpoints")
     p.add_argument("--stem", help="gouge-inject's output stem: <stem>-start.h5, <stem>-creep-<kPa>kPa.h5, "
                    "<stem>-rupture.h5")
@@ -230,7 +230,7 @@ def main():
     p.add_argument("--out", required=True, help="folder for the PNGs")
     p.add_argument("--thickness", type=float, help="slice thickness in mean diameters "
                    "(default: [post] slice_thickness_diameters, 15)")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no line per file written")
     args = p.parse_args()
     paths = stage_files(args)
     cps = [gf.Checkpoint(path, stage="inject") for path in paths]

@@ -4,7 +4,7 @@ wall time, points labelled with the knob value (the reference run in orange). Wr
 <knob>.png into --out (by default the CSV's folder, where study.md links them).
 
 The errors are the observables named *_error, in the unit study.md shows them in
-(column value_shown); AXIS_LABELS below gives each its label and unit.
+(column value_shown); AXIS_LABELS in this script gives each its label and unit.
 """
 import csv
 import os
@@ -45,10 +45,10 @@ def read_study(path):
 
 
 def main():
-    p = gf.parser(__doc__.split("\n\n")[0])
+    p = gf.parser(__doc__)
     p.add_argument("csv", help="gouge-study's study.csv")
     p.add_argument("--out", help="folder for the PNGs (default: the CSV's folder)")
-    p.add_argument("--quiet", action="store_true")
+    p.add_argument("--quiet", action="store_true", help="no line per file written")
     args = p.parse_args()
     knobs = read_study(args.csv)
     out = args.out or os.path.dirname(os.path.abspath(args.csv))
