@@ -12,8 +12,8 @@
 
 using namespace gouge;
 using namespace gouge::post_test;
-using gouge::testing::StageChain;
 using gouge::testing::stage_chain;
+using gouge::testing::StageChain;
 namespace fs = std::filesystem;
 
 namespace {
