@@ -26,6 +26,15 @@ foreach(dir ${GOUGE_TEST_DIRS})
   endif()
 endforeach()
 
+# tests/robustness: bad input and faults (issue 28, docs/robustness.md), a script that runs
+# the programs as a user would; every case under a timeout. Debian's python3 has h5py.
+foreach(part bad faults)
+  add_test(NAME robustness_${part}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/robustness.py
+                   --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR} --only ${part})
+  set_tests_properties(robustness_${part} PROPERTIES TIMEOUT 400)
+endforeach()
+
 # Benchmark programs print their figures; they are never run by ctest.
 # tests/benchmarks/<name>.cpp -> build/bin/bench-<name>
 file(GLOB GOUGE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)

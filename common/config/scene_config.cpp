@@ -4,12 +4,25 @@
 #include "core/errors.hpp"
 #include "core/sha256.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <toml++/toml.h>
 
 namespace gouge {
+
+namespace {} // namespace
+
+double expected_solid_volume(const SampleParams& p) {
+  // Diameters uniform in [d0, d1]: the mean sphere volume is pi/6 E[d^3], and
+  // E[d^3] = (d1^4 - d0^4) / (4 (d1 - d0)).
+  const double d0 = p.diameter_min, d1 = p.diameter_max;
+  const double mean_d3 =
+      d1 > d0 ? (std::pow(d1, 4) - std::pow(d0, 4)) / (4 * (d1 - d0)) : d1 * d1 * d1;
+  return double(p.count) * M_PI / 6 * mean_d3;
+}
 
 namespace {
 
@@ -34,6 +47,17 @@ void read_sample(TableReader r, SampleParams& p) {
   p.initial_solid_fraction =
       r.number("initial_solid_fraction", p.initial_solid_fraction, {0.01, 0.35, false, false});
   r.finish();
+  // Compaction cannot pack spheres denser than random close packing (solid fraction 0.64):
+  // a sample that would not fill one largest diameter between the plates even then is
+  // crushed by them (the stage after compaction finds the plates overlapping the spheres).
+  const double thickness = expected_solid_volume(p) / (0.64 * p.cell_x * p.cell_z);
+  if (thickness < p.diameter_max) {
+    std::ostringstream s;
+    s << "is too small for the cell: " << p.count << " spheres make a layer of about " << thickness
+      << " m at most, under one diameter_max (" << p.diameter_max
+      << " m); raise count or shrink cell_x and cell_z";
+    r.fail("count", s.str());
+  }
 }
 
 void read_material(TableReader r, MaterialParams& p) {
@@ -66,8 +90,29 @@ void read_output(TableReader r, OutputParams& p) {
   r.finish();
 }
 
+/// A stage's effects list: known names (those of effects/registry.cpp), each once, and
+/// the ones without which the stage cannot reach its goal (it would idle to max_steps).
+std::vector<std::string> read_effects(TableReader& r, const std::vector<std::string>& fallback,
+                                      const std::vector<std::string>& required) {
+  const std::vector<std::string> names = r.strings("effects", fallback);
+  std::string known;
+  for (const char* n : kEffectNames)
+    known += (known.empty() ? "" : ", ") + std::string(n);
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (std::find(std::begin(kEffectNames), std::end(kEffectNames), names[k]) ==
+        std::end(kEffectNames))
+      r.fail("effects", "unknown effect \"" + names[k] + "\" (known: " + known + ")");
+    if (std::find(names.begin(), names.begin() + k, names[k]) != names.begin() + k)
+      r.fail("effects", "\"" + names[k] + "\" is listed twice");
+  }
+  for (const std::string& need : required)
+    if (std::find(names.begin(), names.end(), need) == names.end())
+      r.fail("effects", "must list \"" + need + "\" (without it the stage cannot reach its goal)");
+  return names;
+}
+
 void read_compact(TableReader r, CompactParams& p) {
-  p.effects = r.strings("effects", p.effects);
+  p.effects = read_effects(r, p.effects, {"contacts", "plate_servo"});
   p.normal_stress = r.number("normal_stress", p.normal_stress, Range::positive());
   p.friction_angle_rad =
       r.number("friction_angle_rad", p.friction_angle_rad, {0, M_PI / 2, false, true});
@@ -81,7 +126,7 @@ void read_compact(TableReader r, CompactParams& p) {
 }
 
 void read_shear(TableReader r, ShearParams& p) {
-  p.effects = r.strings("effects", p.effects);
+  p.effects = read_effects(r, p.effects, {"contacts", "plate_drive"});
   p.velocity = r.number("velocity", p.velocity);
   p.damping = r.number("damping", p.damping, {0, 1, false, true});
   p.glue_distance = r.number("glue_distance", p.glue_distance, Range::non_negative());
@@ -126,7 +171,7 @@ void read_shear_stress_servo(TableReader r, ShearStressServoParams& p) {
 }
 
 void read_inject(TableReader r, InjectParams& p) {
-  p.effects = r.strings("effects", p.effects);
+  p.effects = read_effects(r, p.effects, {"contacts", "pfv"});
   p.shear_stress_ratio = r.number("shear_stress_ratio", p.shear_stress_ratio, {0, 10});
   p.pressure_step = r.number("pressure_step", p.pressure_step, Range::positive());
   p.steps_per_pressure_step = r.integer("steps_per_pressure_step", p.steps_per_pressure_step, 1);
@@ -197,12 +242,9 @@ SceneConfig parse_scene_config(const std::string& text, const std::string& file,
     all += "\n# --set " + o;
   c.sha256 = sha256_hex(all);
 
-  static const char* known[] = {"sample",  "material", "time",  "plate_servo",        "output",
-                                "compact", "shear",    "fluid", "shear_stress_servo", "inject",
-                                "post"};
   for (const auto& [k, v] : root) {
     bool ok = false;
-    for (const char* n : known)
+    for (const char* n : kSectionNames)
       ok = ok || k.str() == n;
     if (!ok) throw UserError(file + ": [" + std::string(k.str()) + "]: unknown section");
     if (!v.is_table())

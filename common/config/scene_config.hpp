@@ -9,6 +9,16 @@
 
 namespace gouge {
 
+/// The sections of a scene config.
+inline constexpr const char* kSectionNames[] = {
+    "sample", "material", "time",   "plate_servo",        "output", "compact",
+    "shear",  "fluid",    "inject", "shear_stress_servo", "post"};
+
+/// The effects a stage's `effects` list may name: the table of effects/registry.cpp
+/// (tests/config checks that the two agree).
+inline constexpr const char* kEffectNames[] = {
+    "contacts", "damping", "plate_servo", "plate_drive", "shear_stress_servo", "pfv", "gravity"};
+
 struct SampleParams { // [sample], gouge-generate
   std::int64_t count = 12000;
   double diameter_min = 0.066e-3; ///< m
@@ -19,6 +29,10 @@ struct SampleParams { // [sample], gouge-generate
   std::uint64_t seed = 1;
   double initial_solid_fraction = 0.25; ///< solid fraction of the loose generated box
 };
+
+/// The expected total volume of the spheres of [sample] (m^3), from the count and the
+/// diameter range alone: what generation will allocate for, and how thick a layer makes.
+double expected_solid_volume(const SampleParams& sample);
 
 struct MaterialParams {               // [material]
   double contact_modulus = 1e9;       ///< Pa; k_n = 2 E r1 r2 / (r1 + r2)

@@ -5,7 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
 #include <numeric>
+#include <sys/resource.h>
+#include <unistd.h>
 
 namespace gouge {
 
@@ -26,9 +31,55 @@ struct PlacementGrid {
   std::size_t at(int x, int y, int z) const { return (std::size_t(y) * nz + z) * nx + x; }
 };
 
+/// The memory this process may still use: the system's available memory, within the
+/// address-space limit (ulimit -v) and the cgroup's limit (a batch job's), when set.
+double available_memory_bytes() {
+  double have = INFINITY;
+  std::ifstream meminfo("/proc/meminfo");
+  std::string key;
+  double kb = 0;
+  while (meminfo >> key >> kb)
+    if (key == "MemAvailable:") have = kb * 1024;
+  rlimit limit{};
+  if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    have = std::min(have, double(limit.rlim_cur));
+  std::ifstream cgroup("/sys/fs/cgroup/memory.max");
+  double max = 0;
+  if (cgroup >> max && max > 0) have = std::min(have, max);
+  return have;
+}
+
+/// What generating `sp.count` spheres takes, from the parameters alone (before anything is
+/// allocated): the placement arrays and the scene's particle arrays (about 400 bytes a
+/// sphere with the checkpoint's copies) and the placement grid's bins (24 bytes each).
+double generation_bytes(const SampleParams& sp) {
+  const double d = sp.diameter_max;
+  const double height = std::max(
+      expected_solid_volume(sp) / (sp.initial_solid_fraction * sp.cell_x * sp.cell_z), 4 * d);
+  const double bins = std::max(1.0, std::floor(sp.cell_x / d)) *
+                      std::max(1.0, std::floor(height / d)) *
+                      std::max(1.0, std::floor(sp.cell_z / d));
+  return 400 * double(sp.count) + 24 * bins;
+}
+
 } // namespace
 
-Scene generate_loose_packing(const SampleParams& sp, const std::string& config_file) {
+void check_generation_memory(const SampleParams& sp, const std::string& config_file) {
+  const double need = generation_bytes(sp);
+  const double have = available_memory_bytes();
+  if (need > have) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "[sample] count: %lld spheres need about %.3g GB to generate, more than the "
+                  "%.3g GB of memory available",
+                  static_cast<long long>(sp.count), need / 1e9, have / 1e9);
+    throw UserError(config_file + ": " + b);
+  }
+}
+
+Scene generate_loose_packing(const SampleParams& sp, const std::string& config_file,
+                             const std::function<bool()>& interrupted) {
+  check_generation_memory(sp, config_file);
   Random rng(sp.seed);
   const std::size_t n = static_cast<std::size_t>(sp.count);
   std::vector<double> radius(n);
@@ -52,6 +103,9 @@ Scene generate_loose_packing(const SampleParams& sp, const std::string& config_f
   std::vector<Vec3> pos(n);
   const int attempts = 20000;
   for (std::size_t k = 0; k < n; ++k) {
+    if (k % 4096 == 0 && interrupted && interrupted())
+      throw Interrupted("while placing sphere " + std::to_string(k) + " of " + std::to_string(n) +
+                        "; nothing written");
     const std::size_t p = order[k];
     const double r = radius[p];
     bool placed = false;

@@ -12,9 +12,18 @@ LargestOverlap largest_overlap(const Scene& scene) {
   const auto& P = scene.particles;
   LargestOverlap worst;
   if (P.size() == 0) return worst;
+  // Every pair, glued ones included: the search leaves out the pairs of one plate's glued
+  // particles (they exert no force on each other), but a glued pair that overlaps is a
+  // damaged input all the same. So the search runs on a copy with every particle free.
+  Scene all_free;
+  all_free.cell = scene.cell;
+  all_free.plates = scene.plates;
+  all_free.particles = P;
+  std::fill(all_free.particles.group.begin(), all_free.particles.group.end(),
+            static_cast<int>(Group::Free));
   NeighbourSearch search({0.0});
   std::vector<std::pair<std::int32_t, std::int32_t>> pairs;
-  search.build(scene, pairs);
+  search.build(all_free, pairs);
   for (const auto& [i, j] : pairs) {
     double overlap, r;
     if (j >= 0) {

@@ -17,7 +17,8 @@ struct LargestOverlap {
 };
 
 /// Over all particle pairs (periodic images included) and particle-plate pairs, through a
-/// cell list (O(N)). Pairs glued to the same plate exert no force and are left out.
+/// cell list (O(N)). Every pair counts, glued ones included (glued particles keep the
+/// small overlaps they had when glued; a larger one is a damaged input).
 LargestOverlap largest_overlap(const Scene& scene);
 
 /// Throws UserError naming `input` and the pair when the largest overlap exceeds

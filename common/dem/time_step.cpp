@@ -24,7 +24,15 @@ double choose_time_step(const Particles& p, double E, double f, bool allow_unsta
                     " is above the critical estimate; set [time] allow_unstable_step = true "
                     "to force it");
   if (p.size() == 0) throw UserError("the sample has no particles");
-  return f * critical_time_step(p, E);
+  const double dt = f * critical_time_step(p, E);
+  // The checkpoint reader refuses non-positive radii and masses, so this holds for any state
+  // read from a file; a zero or NaN step would freeze time and the run would never end.
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw UserError(config_file + ": [time] step_factor " + std::to_string(f) +
+                    " with [material] contact_modulus " + std::to_string(E) +
+                    " gives a time step of " + std::to_string(dt) +
+                    " s; it must be finite and > 0");
+  return dt;
 }
 
 } // namespace gouge

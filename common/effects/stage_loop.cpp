@@ -71,7 +71,7 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
         progress.finish(since_start(), scene.clock.time, "max_steps reached");
         return StageOutcome::MaxSteps;
       }
-      if (k_interrupt_at >= 0 && since_start() == k_interrupt_at) std::raise(SIGINT);
+      if (k_interrupt_at >= 0 && since_start() == k_interrupt_at) request_interrupt_for_test();
       if (interrupt_requested()) {
         write_state(resume_path(s.out), "resumable");
         throw Interrupted("at step " + std::to_string(scene.clock.step) +

@@ -5,6 +5,7 @@
 #include "io/hdf5_file.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
@@ -343,6 +344,105 @@ StateArray read_state_array(const Reader& r, const std::string& name) {
   return a;
 }
 
+/// The shortest form of a value for a message: 0, -1e-09, nan, inf.
+std::string value_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Unit quaternions and contact normals may differ from norm 1 by rounding only; the
+/// integrator renormalises every step, so 1e-6 leaves ten orders of magnitude to spare.
+constexpr double kUnitTolerance = 1e-6;
+
+/// The ranges every state must satisfy before it reaches a stage (a damaged or
+/// hand-edited file otherwise runs on: a NaN position hangs CGAL's triangulation, a zero
+/// mass freezes time). Fails naming the dataset and the row.
+void validate_values(const Reader& r, const Scene& scene, const CheckpointInfo& info) {
+  auto row = [&](const std::string& name, std::size_t k, const std::string& what) {
+    r.fail(name + "[" + std::to_string(k) + "] " + what);
+  };
+  auto positive = [&](const std::string& name, const std::vector<double>& v) {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!(v[k] > 0) || !std::isfinite(v[k]))
+        row(name, k, "is " + value_text(v[k]) + ", must be finite and > 0");
+  };
+  auto finite = [&](const std::string& name, const std::vector<Vec3>& v) {
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (!v[k].allFinite()) row(name, k, "is not finite");
+  };
+  const Particles& p = scene.particles;
+  positive("/particles/radius", p.radius);
+  positive("/particles/mass", p.mass);
+  positive("/particles/inertia", p.inertia);
+  finite("/particles/position", p.position);
+  finite("/particles/velocity", p.velocity);
+  finite("/particles/angular_velocity", p.angular_velocity);
+  finite("/particles/rotation", p.rotation);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double norm = p.orientation[k].norm();
+    if (!(std::abs(norm - 1) <= kUnitTolerance))
+      row("/particles/orientation", k,
+          "has norm " + value_text(norm) + ", must be a unit quaternion (within 1e-6)");
+    if (p.group[k] < 0 || p.group[k] > 2)
+      row("/particles/group", k,
+          "is " + std::to_string(p.group[k]) + ", must be 0 (free), 1 or 2 (glued)");
+  }
+  for (int k = 0; k < 3; ++k)
+    if (!(scene.cell.size[k] > 0) || !std::isfinite(scene.cell.size[k]))
+      row("/cell/size", std::size_t(k),
+          "is " + value_text(scene.cell.size[k]) + ", must be finite and > 0");
+  for (int k : {kBottom, kTop}) {
+    const Plate& pl = scene.plates[k];
+    if (!pl.position.allFinite()) row("/plates/position", std::size_t(k), "is not finite");
+    if (!pl.velocity.allFinite()) row("/plates/velocity", std::size_t(k), "is not finite");
+    if (!pl.force.allFinite()) row("/plates/force", std::size_t(k), "is not finite");
+  }
+  const double y_bottom = scene.plates[kBottom].position.y();
+  const double y_top = scene.plates[kTop].position.y();
+  if (!(y_top > y_bottom))
+    row("/plates/position", 1,
+        "has y = " + value_text(y_top) + ", must be above the bottom plate's " +
+            value_text(y_bottom));
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!(p.position[k].y() > y_bottom && p.position[k].y() < y_top))
+      row("/particles/position", k,
+          "has y = " + value_text(p.position[k].y()) + ", outside the gap between the plates (" +
+              value_text(y_bottom) + " .. " + value_text(y_top) + ")");
+  for (std::size_t c = 0; c < scene.contacts.size(); ++c) {
+    const Contact& ct = scene.contacts[c];
+    if (!std::isfinite(ct.normal_force))
+      row("/contacts/normal_force", c, "is " + value_text(ct.normal_force) + ", must be finite");
+    if (!ct.shear_force.allFinite()) row("/contacts/shear_force", c, "is not finite");
+    const double norm = ct.normal.norm();
+    if (!(std::abs(norm - 1) <= kUnitTolerance))
+      row("/contacts/normal", c,
+          "has norm " + value_text(norm) + ", must be a unit vector (within 1e-6)");
+  }
+  if (info.step < 0) r.fail("attribute step is " + std::to_string(info.step) + ", must be >= 0");
+  if (!(info.time >= 0) || !std::isfinite(info.time))
+    r.fail("attribute time is " + value_text(info.time) + ", must be finite and >= 0");
+  if (!(scene.clock.dt >= 0) || !std::isfinite(scene.clock.dt))
+    r.fail("attribute dt is " + value_text(scene.clock.dt) + ", must be finite and >= 0");
+  // Results (tau_ss, porosity_ss, ...) may be NaN where a run had nothing to measure, but
+  // never infinite; a stage that uses one checks its range (inject: tau_ss > 0).
+  for (const auto& [name, value] : info.results)
+    if (std::isinf(value))
+      r.fail("attribute " + name + " is " + value_text(value) + ", must not be infinite");
+  // Effect state (the fluid's pressures, the stage's progress) must be finite too; the
+  // time series is a record, not state a step reads. The fluid's carried elimination
+  // order marks the cells it has no place for with NaN.
+  for (const auto& [group, arrays] : scene.state) {
+    if (group == "time_series") continue;
+    for (const auto& [name, a] : arrays)
+      for (std::size_t k = 0; k < a.real.size(); ++k)
+        if (!std::isfinite(a.real[k]) &&
+            !(std::isnan(a.real[k]) && group == "fluid" && name == "ordering"))
+          r.fail("/" + group + "/" + name + ": element " + std::to_string(k) + " is " +
+                 value_text(a.real[k]) + ", must be finite");
+  }
+}
+
 Scene read_contents(const Reader& r, CheckpointInfo* out,
                     const std::vector<std::string>& accepted_stages) {
   CheckpointInfo info;
@@ -476,6 +576,7 @@ Scene read_contents(const Reader& r, CheckpointInfo* out,
     }
   }
 
+  validate_values(r, scene, info);
   if (out) *out = std::move(info);
   return scene;
 }
@@ -510,7 +611,10 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Checkpo
     Handle file = h5::check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
                             H5Fclose, "cannot create " + tmp);
     write_contents(file.get(), scene, info);
-    if (!file.close()) throw h5::Error("HDF5 could not close " + tmp);
+    errno = 0;
+    if (!file.close())
+      throw h5::Error("HDF5 could not close " + tmp +
+                      (errno ? " (" + errno_text() + ")" : std::string()));
   } catch (const h5::Error& e) {
     fail(e.what());
   } catch (const std::exception& e) {

@@ -242,11 +242,25 @@ Handle open_file(const std::string& path) {
 } // namespace
 
 bool is_ignored(const std::string& name, const std::vector<std::string>& ignore) {
-  const auto at = name.rfind('@');
-  const std::string leaf =
-      at != std::string::npos ? name.substr(at + 1) : name.substr(name.rfind('/') + 1);
-  return std::any_of(ignore.begin(), ignore.end(),
-                     [&](const std::string& i) { return i == name || i == leaf; });
+  // The object's path ("/a/b") and, for an attribute, its name after '@'.
+  const auto at = name.find('@');
+  const std::string object = name.substr(0, at);
+  const std::string attr = at != std::string::npos ? name.substr(at + 1) : "";
+  std::vector<std::string> components;
+  for (std::size_t start = 1; start <= object.size();) {
+    const std::size_t end = std::min(object.find('/', start), object.size());
+    if (end > start) components.push_back(object.substr(start, end - start));
+    start = end + 1;
+  }
+  return std::any_of(ignore.begin(), ignore.end(), [&](const std::string& i) {
+    if (i == name || (!attr.empty() && i == attr)) return true;
+    // A group ignores everything in it: by full name (a prefix of the path) or by one of
+    // the path's components.
+    if (object.size() > i.size() && object.compare(0, i.size(), i) == 0 && object[i.size()] == '/')
+      return true;
+    if (i == object && !object.empty() && object != "/") return true;
+    return std::find(components.begin(), components.end(), i) != components.end();
+  });
 }
 
 std::vector<ObjectComparison> compare_hdf5_files(const std::string& a, const std::string& b,

@@ -28,8 +28,13 @@ struct ObjectComparison {
   std::string problem; ///< why they disagree when it is not a value difference
 };
 
+/// What gouge-compare leaves out unless --strict: wall-clock figures, which differ between
+/// two runs of the same bits (the time series' solve times).
+inline const std::vector<std::string> kDefaultCompareIgnore = {"/time_series/wall_clock"};
+
 /// True when `name` (an object's full name) is ignored by one of `ignore`: equal to the
-/// full name or to its last component (the attribute name after '@', else the link name).
+/// full name, to the attribute's name after '@', or to a group the object is in (by its
+/// full name, "/time_series", or by its own name, "time_series").
 bool is_ignored(const std::string& name, const std::vector<std::string>& ignore);
 
 /// Compares the files. Throws UserError "<path>: ..." when a file cannot be read.

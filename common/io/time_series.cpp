@@ -16,6 +16,9 @@ namespace {
 
 constexpr const char* kGroup = "time_series";
 constexpr const char* kRows = "rows";
+/// The wall-clock columns, kept apart from the simulated ones: they differ between two
+/// runs of the same bits, and gouge-compare leaves /time_series/wall_clock out by default.
+constexpr const char* kWallClock = "wall_clock";
 /// The CSV header line as bytes (one per int64), to check the columns' names on restore.
 constexpr const char* kHeader = "header";
 
@@ -88,10 +91,18 @@ void TimeSeries::write_csv(const std::string& path) const {
 
 void TimeSeries::save(Scene& scene) const {
   StateGroup& g = scene.state[kGroup];
-  StateArray rows;
-  rows.real = data_;
-  rows.columns = columns_.size();
+  const std::size_t nc = columns_.size();
+  StateArray rows, wall;
+  rows.columns = wall.columns = 0;
+  for (const Column& c : columns_)
+    (c.wall_clock ? wall : rows).columns += 1;
+  for (std::size_t k = 0; k < data_.size(); ++k)
+    (columns_[k % nc].wall_clock ? wall : rows).real.push_back(data_[k]);
   g[kRows] = std::move(rows);
+  if (wall.columns > 0)
+    g[kWallClock] = std::move(wall);
+  else
+    g.erase(kWallClock);
   StateArray header;
   for (unsigned char ch : header_line(columns_))
     header.integer.push_back(ch);
@@ -103,12 +114,22 @@ void TimeSeries::restore(const Scene& scene) {
   if (g == scene.state.end() || !g->second.count(kRows))
     throw UserError("time series: the checkpoint has no saved rows (/time_series/rows)");
   const StateArray& rows = g->second.at(kRows);
-  if (rows.columns != columns_.size())
+  std::size_t wall_columns = 0;
+  for (const Column& c : columns_)
+    wall_columns += c.wall_clock ? 1 : 0;
+  const std::size_t sim_columns = columns_.size() - wall_columns;
+  if (rows.columns != sim_columns)
     throw UserError("time series: the checkpoint has " + std::to_string(rows.columns) +
-                    " columns, this stage writes " + std::to_string(columns_.size()));
+                    " columns, this stage writes " + std::to_string(sim_columns));
   if (!rows.integer.empty() || rows.real.size() % rows.columns != 0)
     throw UserError("time series: /time_series/rows is not a table of " +
                     std::to_string(rows.columns) + " columns");
+  const std::size_t n = rows.real.size() / rows.columns;
+  const auto w = g->second.find(kWallClock);
+  const bool has_wall = wall_columns > 0 && w != g->second.end();
+  if (has_wall && (w->second.columns != wall_columns || w->second.real.size() != n * wall_columns))
+    throw UserError("time series: /time_series/wall_clock is not a table of " + std::to_string(n) +
+                    " rows and " + std::to_string(wall_columns) + " columns");
   const auto h = g->second.find(kHeader);
   if (h != g->second.end()) {
     std::string saved;
@@ -118,7 +139,14 @@ void TimeSeries::restore(const Scene& scene) {
       throw UserError("time series: the checkpoint's columns are '" + saved + "', expected '" +
                       header_line(columns_) + "'");
   }
-  data_ = rows.real;
+  data_.assign(n * columns_.size(), 0.0); // wall-clock figures not saved: 0
+  for (std::size_t r = 0; r < n; ++r) {
+    std::size_t a = 0, b = 0;
+    for (std::size_t c = 0; c < columns_.size(); ++c)
+      data_[r * columns_.size() + c] =
+          columns_[c].wall_clock ? (has_wall ? w->second.real[r * wall_columns + b++] : 0.0)
+                                 : rows.real[r * sim_columns + a++];
+  }
 }
 
 } // namespace gouge

@@ -13,6 +13,9 @@ namespace gouge {
 struct Column {
   std::string name; ///< e.g. "shear_stress"
   std::string unit; ///< e.g. "Pa"; "1" for dimensionless
+  /// A wall-clock figure (a solve time): in the CSV like any other column, but saved in the
+  /// checkpoint apart, as /time_series/wall_clock, so that two runs of the same bits agree.
+  bool wall_clock = false;
 };
 
 class TimeSeries {

@@ -4,7 +4,6 @@
 // (mean resultant on free particles / mean contact force) < unbalanced_force_tolerance.
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
-#include "dem/overlap_check.hpp"
 #include "dem/time_step.hpp"
 #include "effects/stage_context.hpp"
 #include "effects/stage_loop.hpp"
@@ -26,9 +25,6 @@ int main(int argc, char** argv) {
                  {}};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {"generate", "compact"}, "compact");
-    if (!o.resume)
-      refuse_large_overlaps(in.scene, in.config.time.max_overlap_ratio, o.in,
-                            "[time] max_overlap_ratio");
     const SceneConfig& cfg = in.config;
     const CompactParams& cp = cfg.compact;
     Scene& scene = in.scene;
@@ -81,7 +77,7 @@ int main(int argc, char** argv) {
     };
     const StageLoopSettings ls =
         stage_loop_settings("compact", o, cfg.output, cp.max_steps, 0, cp.check_interval);
-    CheckpointInfo info = output_info(cfg, "compact");
+    CheckpointInfo info = output_info(in, "compact");
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t step0 = scene.clock.step;

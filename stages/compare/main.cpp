@@ -1,8 +1,11 @@
 // gouge-compare: compares two HDF5 checkpoints dataset by dataset and attribute
 // by attribute (every object in the files), prints the largest absolute and
 // relative difference of each dataset, and exits 0 when all agree within
-// |a − b| <= atol + rtol·|b|, 1 when they do not (or on bad input).
-// Defaults rtol = atol = 0: bit-exact.
+// |a − b| <= atol + rtol·|b|, 1 when they do not, 2 when they could not be
+// compared (a missing or unreadable file, a bad flag, config or --set).
+// Defaults rtol = atol = 0: bit-exact; wall-clock figures (kDefaultCompareIgnore)
+// are left out unless --strict.
+#include "config/scene_config.hpp"
 #include "core/errors.hpp"
 #include "io/compare_hdf5.hpp"
 #include "io/stage_cli.hpp"
@@ -15,9 +18,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   CompareTolerance tol;
   std::vector<std::string> ignore;
+  bool strict = false;
   StageSpec spec{
       "gouge-compare",
-      "Compare two checkpoints dataset by dataset (exit 0 agree, 1 differ)",
+      "Compare two checkpoints dataset by dataset (exit 0 agree, 1 differ, 2 could not compare)",
       false,
       false,
       false,
@@ -30,11 +34,20 @@ int main(int argc, char** argv) {
             ->check(CLI::NonNegativeNumber);
         app.add_option("--ignore", ignore,
                        "object or attribute to skip: full name (/particles/velocity, "
-                       "/@code_version) or last component (code_version); repeatable");
-      }};
+                       "/@code_version), a group (/time_series) or a name (code_version); "
+                       "repeatable");
+        app.add_flag("--strict", strict,
+                     "compare the wall-clock figures too (/time_series/wall_clock)");
+      },
+      kExitNumericalError};
   return run_stage(argc, argv, spec, [&](const StageOptions& o) {
     for (const auto& f : files)
       require_input_file("file", f);
+    // gouge-compare reads no config, but one given is checked (with its --set), as everywhere.
+    if (!o.set.empty() && o.config.empty()) throw UserError("--set needs --config");
+    if (!o.config.empty()) load_scene_config(o.config, o.set);
+    if (!strict)
+      ignore.insert(ignore.end(), kDefaultCompareIgnore.begin(), kDefaultCompareIgnore.end());
     const auto result = compare_hdf5_files(files[0], files[1], tol, ignore);
     std::size_t differ = 0, datasets = 0, attributes = 0;
     std::string first;
@@ -60,7 +73,7 @@ int main(int argc, char** argv) {
                 attributes, tol.rtol, tol.atol, differ);
     std::fflush(stdout);
     if (differ)
-      throw UserError(files[0] + " vs " + files[1] + ": " + std::to_string(differ) +
-                      " objects differ beyond tolerance (first: " + first + ")");
+      throw ExitStatus(1, files[0] + " vs " + files[1] + ": " + std::to_string(differ) +
+                              " objects differ beyond tolerance (first: " + first + ")");
   });
 }

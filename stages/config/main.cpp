@@ -5,8 +5,10 @@
 #include "core/errors.hpp"
 #include "io/stage_cli.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -26,6 +28,15 @@ int main(int argc, char** argv) {
       }};
   return run_stage(argc, argv, spec, [&](const StageOptions& o) {
     load_scene_config(o.config, o.set); // validates everything, or throws a one-line error
+    for (const auto& name : sections)
+      if (std::find(std::begin(kSectionNames), std::end(kSectionNames), name) ==
+          std::end(kSectionNames)) {
+        std::string known;
+        for (const char* n : kSectionNames)
+          known += (known.empty() ? "" : ", ") + std::string(n);
+        throw UserError("--sections: '" + name + "' is not a config section (known: " + known +
+                        ")");
+      }
     toml::table root = toml::parse_file(o.config);
     for (const auto& s : o.set) {
       // Re-apply overrides on the raw table so they show in the printed sections.

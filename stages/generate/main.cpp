@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
                  {}};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {});
-    Scene scene = generate_loose_packing(in.config.sample, in.config.file);
+    Scene scene = generate_loose_packing(in.config.sample, in.config.file, interrupt_requested);
     write_checkpoint(o.out, scene, output_info(in.config, "generate"));
     if (!o.quiet) {
       double dmin = 1e300, dmax = 0;

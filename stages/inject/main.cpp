@@ -10,7 +10,6 @@
 #include "core/errors.hpp"
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
-#include "dem/overlap_check.hpp"
 #include "dem/plate_stress_mean.hpp"
 #include "dem/time_step.hpp"
 #include "effects/stage_context.hpp"
@@ -58,9 +57,6 @@ int main(int argc, char** argv) {
                  {}};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {"shear"}, "inject");
-    if (!o.resume)
-      refuse_large_overlaps(in.scene, in.config.time.max_overlap_ratio, o.in,
-                            "[time] max_overlap_ratio");
     const SceneConfig& cfg = in.config;
     const InjectParams& ip = cfg.inject;
     Scene& scene = in.scene;
@@ -69,9 +65,11 @@ int main(int argc, char** argv) {
       throw UserError((o.resume ? resume_path(o.out) : o.in) + ": root attribute " + tau_key +
                       " is missing (not a steady-state shear checkpoint?)");
     const double tau_ss = in.input_info.results.at(tau_key);
-    if (std::find(ip.effects.begin(), ip.effects.end(), "pfv") == ip.effects.end())
-      throw UserError(cfg.file + ": [inject] effects: must list \"pfv\" (the stage imposes a pore "
-                                 "pressure)");
+    // The test holds a fraction of the steady shear stress: it must be one.
+    if (!(tau_ss > 0) || !std::isfinite(tau_ss))
+      throw UserError((o.resume ? resume_path(o.out) : o.in) + ": attribute " + tau_key + " is " +
+                      std::to_string(tau_ss) +
+                      ", must be finite and > 0 (the shear stress the test holds)");
     scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
                                       cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
     InjectState st(scene);
@@ -107,36 +105,9 @@ int main(int argc, char** argv) {
     fluid->set_plate_pressure(kBottom, imposed(scene));
     fluid->set_no_flux(kTop);
 
-    CheckpointInfo info = output_info(cfg, "inject");
+    CheckpointInfo info = output_info(in, "inject");
     info.results["tau_ss_input"] = tau_ss;
     info.results["shear_stress_target"] = ip.shear_stress_ratio * tau_ss;
-    std::vector<std::string> snapshot_files;
-    auto snapshot = [&](const std::string& tag) {
-      const std::string path = sibling_path(o.out, "-" + tag, ".h5");
-      CheckpointInfo i = info;
-      i.labels["snapshot"] = tag;
-      i.results["imposed_pressure"] = applied(scene);
-      sim.save_state();
-      write_checkpoint(path, scene, i);
-      snapshot_files.push_back(std::filesystem::path(path).filename().string());
-      st.snapshots() += 1;
-    };
-    if (st.started() == 0) {
-      snapshot("start");
-      st.started() = 1;
-    }
-
-    // Effective normal stress on the top plate: total minus the fluid's share (on the
-    // plate face and on the glued particles).
-    auto fluid_normal_stress = [&](const Scene& s) {
-      double f = fluid->plate_forces()[kTop].y();
-      const auto pf = fluid->particle_forces();
-      for (std::size_t p = 0; p < s.particles.size(); ++p)
-        if (s.particles.group[p] == static_cast<int>(Group::TopPlate) && p < pf.size())
-          f += pf[p].y();
-      return f / s.cell.area();
-    };
-    PlateStressMean plate_means(scene);
     TimeSeries series({{"step", "1"},
                        {"time", "s"},
                        {"imposed_pressure", "Pa"},
@@ -154,8 +125,37 @@ int main(int argc, char** argv) {
                        {"contacts", "1"},
                        {"sliding_contacts", "1"},
                        {"kinetic_energy", "J"},
-                       {"fluid_solve_time", "s"}});
+                       {"fluid_solve_time", "s", true}});
     if (o.resume) series.restore(scene);
+    // Snapshots are pending until the run completes (stage_io.hpp): a killed or failed run
+    // leaves the last finished run's set as it was.
+    auto snapshot = [&](const std::string& tag) {
+      const std::string path = sibling_path(o.out, "-" + tag, ".h5");
+      CheckpointInfo i = info;
+      i.labels["snapshot"] = tag;
+      i.results["imposed_pressure"] = applied(scene);
+      sim.save_state();
+      series.save(scene); // the injection's rows so far, resumed or not
+      write_checkpoint(pending_path(path), scene, i);
+      st.snapshots() += 1;
+    };
+    if (st.started() == 0) {
+      discard_pending_snapshots(o.out);
+      snapshot("start");
+      st.started() = 1;
+    }
+
+    // Effective normal stress on the top plate: total minus the fluid's share (on the
+    // plate face and on the glued particles).
+    auto fluid_normal_stress = [&](const Scene& s) {
+      double f = fluid->plate_forces()[kTop].y();
+      const auto pf = fluid->particle_forces();
+      for (std::size_t p = 0; p < s.particles.size(); ++p)
+        if (s.particles.group[p] == static_cast<int>(Group::TopPlate) && p < pf.size())
+          f += pf[p].y();
+      return f / s.cell.area();
+    };
+    PlateStressMean plate_means(scene);
     double last_velocity = 0;
     auto row = [&](const Scene& s) {
       const Observables ob = measure(s, tan_phi, band);
@@ -251,13 +251,14 @@ int main(int argc, char** argv) {
     info.results["slip"] = scene.plates[kTop].position.x() - st.start_slip();
     info.results["dt"] = scene.clock.dt;
     std::string files;
-    for (const auto& f : snapshot_files)
+    for (const auto& f : pending_snapshots(o.out))
       files += (files.empty() ? "" : ";") + f;
     info.labels["snapshots_this_run"] = files;
     sim.save_state();
     series.save(scene);
     series.write_csv(sibling_path(o.out, "", ".csv"));
     write_checkpoint(o.out, scene, info);
+    publish_snapshots(o.out, {"-start.h5", "-creep-*.h5", "-rupture.h5"});
     std::remove(resume_path(o.out).c_str());
     if (st.fired() == 0)
       std::fprintf(stderr, "gouge-inject: warning: no rupture before %s (imposed P = %.4g Pa)\n",

@@ -8,6 +8,7 @@
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
 #include "dem/analysis_slice.hpp"
+#include "dem/overlap_check.hpp"
 #include "io/checkpoint.hpp"
 #include "io/stage_cli.hpp"
 #include "io/time_series.hpp"
@@ -45,15 +46,21 @@ int main(int argc, char** argv) {
     const SceneConfig cfg =
         o.config.empty() ? parse_scene_config(info.config_toml, o.in + ":/config_toml", o.set)
                          : load_scene_config(o.config, o.set);
+    // The stages refuse such packings before their first step; so does the mesh here.
+    refuse_large_overlaps(scene, cfg.time.max_overlap_ratio, o.in, "[time] max_overlap_ratio");
     if (csv.empty()) {
       std::filesystem::path p(o.in);
       csv = (p.parent_path() / (p.stem().string() + "-permeability.csv")).string();
     }
-    prepare_output_path(csv, o.in, false);
+    const OutputFiles outputs{{o.in},
+                              slabs > 0 ? std::vector<std::string>{"-profile.csv"}
+                                        : std::vector<std::string>{},
+                              ".csv",
+                              "--out"};
+    prepare_output_path(csv, outputs, false);
     const std::string profile_csv = (std::filesystem::path(csv).parent_path() /
                                      (std::filesystem::path(csv).stem().string() + "-profile.csv"))
                                         .string();
-    if (slabs > 0) prepare_output_path(profile_csv, o.in, false);
 
     pfv::MeshFrame frame = pfv::mesh_frame_of(scene);
     pfv::NetworkOptions opt;

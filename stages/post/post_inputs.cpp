@@ -79,6 +79,25 @@ std::vector<PostInput> load_inputs(const std::vector<std::string>& paths) {
     in.scene = read_checkpoint(path, &in.info, {});
     inputs.push_back(std::move(in));
   }
+  // Checkpoints of one stage must come from one run (the same config and the same input:
+  // stage_io.hpp's run identity), or the figures would mix two runs without a word.
+  auto label = [](const PostInput& in, const std::string& key) {
+    const auto it = in.info.labels.find(key);
+    return it == in.info.labels.end() ? std::string() : it->second;
+  };
+  for (const PostInput& in : inputs)
+    for (const PostInput& first : inputs) {
+      if (&first == &in) break;
+      if (first.info.stage != in.info.stage) continue;
+      const char* differs = first.info.config_sha256 != in.info.config_sha256 ? "config_sha256"
+                            : label(first, "input_sha256") != label(in, "input_sha256")
+                                ? "input_sha256"
+                                : nullptr;
+      if (differs)
+        throw UserError(in.path + ": from another " + in.info.stage + " run than " + first.path +
+                        " (attribute " + differs + " differs); give the checkpoints of one run");
+      break;
+    }
   return inputs;
 }
 

@@ -4,7 +4,6 @@
 // steady state (dem/steady_state.hpp, on the time series) or at max_strain.
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
-#include "dem/overlap_check.hpp"
 #include "dem/plate_glue.hpp"
 #include "dem/plate_stress_mean.hpp"
 #include "dem/steady_state.hpp"
@@ -29,9 +28,6 @@ int main(int argc, char** argv) {
                  {}};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {"compact", "shear"}, "shear");
-    if (!o.resume)
-      refuse_large_overlaps(in.scene, in.config.time.max_overlap_ratio, o.in,
-                            "[time] max_overlap_ratio");
     const SceneConfig& cfg = in.config;
     const ShearParams& sp = cfg.shear;
     Scene& scene = in.scene;
@@ -128,7 +124,7 @@ int main(int argc, char** argv) {
     };
     const StageLoopSettings ls =
         stage_loop_settings("shear", o, cfg.output, sp.max_steps, sp.checkpoint_every);
-    CheckpointInfo info = output_info(cfg, "shear");
+    CheckpointInfo info = output_info(in, "shear");
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::int64_t step0 = scene.clock.step;

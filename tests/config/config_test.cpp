@@ -1,15 +1,17 @@
 // Config validation: every bad case is a one-line error naming the file and key path.
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
+#include "effects/registry.hpp"
 
 #include <gtest/gtest.h>
+#include <iterator>
 
 using namespace gouge;
 
 namespace {
 const char* kGood = R"(
 [sample]
-count = 100
+count = 300
 cell_x = 1e-3
 cell_z = 1e-3
 [material]
@@ -28,7 +30,7 @@ std::string error_of(const std::string& text, const std::vector<std::string>& se
 
 TEST(Config, GoodFileLoadsWithDefaults) {
   const SceneConfig c = parse_scene_config(kGood, "scene.toml", {});
-  EXPECT_EQ(c.sample.count, 100);
+  EXPECT_EQ(c.sample.count, 300);
   EXPECT_DOUBLE_EQ(c.material.stiffness_ratio, 0.25);
   EXPECT_DOUBLE_EQ(c.compact.normal_stress, 5e6);
   EXPECT_EQ(c.sha256.size(), 64u);
@@ -46,7 +48,7 @@ TEST(Config, UnknownSection) {
 
 TEST(Config, NegativeStiffnessIsOutOfRange) {
   const std::string e = error_of(
-      "[sample]\ncount = 100\ncell_x = 1e-3\ncell_z = 1e-3\n[material]\ncontact_modulus = -1e9\n");
+      "[sample]\ncount = 300\ncell_x = 1e-3\ncell_z = 1e-3\n[material]\ncontact_modulus = -1e9\n");
   EXPECT_EQ(e, "scene.toml: [material] contact_modulus: must be > 0 (got -1e+09)");
 }
 
@@ -93,4 +95,40 @@ TEST(Config, SolvePrecisionIsDoubleOrMixed) {
             "scene.toml: [fluid] solve_precision: must be \"double\" or \"mixed\", not \"float\"");
   EXPECT_NE(error_of(kGood, {"fluid.solve_tolerance=1e-3"}).find("[fluid] solve_tolerance"),
             std::string::npos);
+}
+
+// Effects lists are checked when the config is read (gouge-config and gouge-generate refuse a
+// bad one, not the stage that builds them hours later): known names, each once, and the
+// effects without which the stage idles to max_steps.
+TEST(Config, EffectsListsAreChecked) {
+  EXPECT_EQ(error_of(std::string(kGood) + "[compact]\neffects = [\"contacts\", \"bogus\"]\n"),
+            "scene.toml: [compact] effects: unknown effect \"bogus\" (known: contacts, damping, "
+            "plate_servo, plate_drive, shear_stress_servo, pfv, gravity)");
+  EXPECT_EQ(error_of(std::string(kGood) + "[compact]\neffects = []\n"),
+            "scene.toml: [compact] effects: must list \"contacts\" (without it the stage cannot "
+            "reach its goal)");
+  EXPECT_EQ(error_of(std::string(kGood) +
+                     "[shear]\neffects = [\"contacts\", \"plate_servo\", \"contacts\"]\n"),
+            "scene.toml: [shear] effects: \"contacts\" is listed twice");
+  EXPECT_EQ(error_of(std::string(kGood) + "[inject]\neffects = [\"contacts\", \"plate_servo\"]\n"),
+            "scene.toml: [inject] effects: must list \"pfv\" (without it the stage cannot reach "
+            "its goal)");
+}
+
+// The names the config accepts are exactly the registry's (two lists, one vocabulary).
+TEST(Config, EffectNamesAreTheRegistrys) {
+  std::vector<std::string> config(std::begin(kEffectNames), std::end(kEffectNames)), registry;
+  for (const auto& e : effect_registry())
+    registry.push_back(e.name);
+  EXPECT_EQ(config, registry);
+}
+
+// A sample too small for its cell is refused when the config is read: even at random close
+// packing (solid fraction 0.64) 2 spheres of ~0.1 mm in a 1 mm cell make a layer of a few
+// micrometres, and the plates would crush them (the issue's count = 2 compaction).
+TEST(Config, SampleTooThinForItsCellIsRefused) {
+  const std::string e = error_of("[sample]\ncount = 2\ncell_x = 1e-3\ncell_z = 1e-3\n");
+  EXPECT_EQ(e.rfind("scene.toml: [sample] count: is too small for the cell: 2 spheres", 0), 0u)
+      << e;
+  EXPECT_EQ(error_of("[sample]\ncount = 300\ncell_x = 1e-3\ncell_z = 1e-3\n"), "");
 }

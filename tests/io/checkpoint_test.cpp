@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -59,49 +60,78 @@ public:
     const double x = (*this)(), y = (*this)(), z = (*this)();
     return Vec3(x, y, z);
   }
+  /// The finite ones (what the reader accepts in a state: -0, subnormals, max, lowest).
+  double finite() {
+    for (;;)
+      if (const double v = (*this)(); std::isfinite(v)) return v;
+  }
+  /// Finite and > 0 (radii, masses, sizes): subnormals and max included.
+  double positive() {
+    for (;;)
+      if (const double v = std::abs(finite()); v > 0) return v;
+  }
+  Vec3 finite_vec() {
+    const double x = finite(), y = finite(), z = finite();
+    return Vec3(x, y, z);
+  }
+  /// A unit vector (the reader allows |n| - 1 within 1e-6).
+  Vec3 unit_vec() {
+    std::normal_distribution<double> normal;
+    const double x = normal(rng_), y = normal(rng_), z = normal(rng_);
+    return Vec3(x, y, z).normalized();
+  }
   std::mt19937_64& rng() { return rng_; }
 
 private:
   std::mt19937_64 rng_;
 };
 
-/// A scene with every field filled with random values. Ids differ from indices so
-/// that the id <-> index mapping of /contacts/pairs is really exercised.
+/// A scene with every field filled with random values the reader accepts (it refuses
+/// non-finite states, radii <= 0, particles outside the plates: read_checkpoint's value
+/// rules); NaN payloads and infinities go to the time series, a record it does not check.
+/// Ids differ from indices so that the id <-> index mapping of /contacts/pairs is really
+/// exercised.
 Scene random_scene(std::size_t n, std::uint64_t seed) {
   RandomDoubles r(seed);
   Scene s;
   s.particles.resize(n);
   Particles& p = s.particles;
+  const double top = std::numeric_limits<double>::max();
   for (std::size_t k = 0; k < n; ++k) {
     p.id[k] = static_cast<std::int64_t>(1000 + 7 * (n - k)); // decreasing, not the index
-    p.radius[k] = r();
-    p.mass[k] = r();
-    p.inertia[k] = r();
-    p.position[k] = r.vec();
-    p.velocity[k] = r.vec();
-    p.angular_velocity[k] = r.vec();
-    const double w = r(), x = r(), y = r(), z = r();
-    p.orientation[k] = Quat(w, x, y, z); // not normalized: the file must not touch it
-    p.rotation[k] = r.vec();
+    p.radius[k] = r.positive();
+    p.mass[k] = r.positive();
+    p.inertia[k] = r.positive();
+    p.position[k] = r.finite_vec();
+    if (std::abs(p.position[k].y()) == top) p.position[k].y() = 0; // between the plates
+    p.velocity[k] = r.finite_vec();
+    p.angular_velocity[k] = r.finite_vec();
+    const Vec3 axis = r.unit_vec();
+    const double w = std::normal_distribution<double>()(r.rng());
+    // A unit quaternion with random bits in every component (not renormalised on reading).
+    p.orientation[k] = Quat(w, axis.x(), axis.y(), axis.z()).normalized();
+    p.rotation[k] = r.finite_vec();
     p.group[k] = static_cast<int>(k % 3);
     p.force[k] = r.vec(); // not checkpointed: must come back as zero
     p.torque[k] = r.vec();
   }
-  s.cell.size = r.vec();
+  s.cell.size = Vec3(r.positive(), r.positive(), r.positive());
   for (Plate& pl : s.plates) {
-    pl.position = r.vec();
-    pl.velocity = r.vec();
-    pl.force = r.vec();
+    pl.position = r.finite_vec();
+    pl.velocity = r.finite_vec();
+    pl.force = r.finite_vec();
   }
+  s.plates[kBottom].position.y() = -top;
+  s.plates[kTop].position.y() = top;
   auto contact = [&](std::int32_t i, std::int32_t j, bool touching) {
     Contact c;
     c.i = i;
     c.j = j;
     // A pair touches while F_n > 0 (the reader refuses anything else in the file).
-    const double fn = std::abs(r());
+    const double fn = std::abs(r.finite());
     c.normal_force = !touching ? 0 : fn > 0 ? fn : std::numeric_limits<double>::denorm_min();
-    c.normal = r.vec();
-    c.shear_force = r.vec();
+    c.normal = r.unit_vec();
+    c.shear_force = r.finite_vec();
     s.contacts.push_back(c);
   };
   if (n >= 4) {
@@ -114,13 +144,17 @@ Scene random_scene(std::size_t n, std::uint64_t seed) {
     contact(static_cast<std::int32_t>(n - 1), kTopPlateIndex, false);
   }
   s.clock.step = 123456789012LL;
-  s.clock.time = r();
-  s.clock.dt = r();
+  s.clock.time = std::abs(r.finite());
+  s.clock.dt = std::abs(r.finite());
 
   StateArray table; // 2-D real
   table.columns = 4;
   for (int k = 0; k < 4 * 5; ++k)
-    table.real.push_back(r());
+    table.real.push_back(r.finite());
+  StateArray awkward; // every double, NaN payloads and infinities included, in the record
+  awkward.columns = 2;
+  for (int k = 0; k < 2 * 40; ++k)
+    awkward.real.push_back(r());
   StateArray ints; // 1-D integer
   for (int k = 0; k < 9; ++k)
     ints.integer.push_back(static_cast<std::int64_t>(r.rng()()) - (std::int64_t{1} << 62));
@@ -132,7 +166,8 @@ Scene random_scene(std::size_t n, std::uint64_t seed) {
   empty_real.columns = 3;
   StateArray empty_1d; // empty, 1 column
   StateArray single;
-  single.real = {r()};
+  single.real = {r.finite()};
+  s.state["time_series"]["awkward"] = awkward;
   s.state["fluid"]["table"] = table;
   s.state["fluid"]["ints"] = ints;
   s.state["fluid"]["int_table"] = int_table;
@@ -318,6 +353,7 @@ TEST(Checkpoint, EmptySceneRoundTrips) {
   ScratchDir dir;
   Scene in;
   in.clock.dt = 1e-7;
+  in.plates[kTop].position.y() = 1e-3; // the reader wants the top plate above the bottom one
   StateArray empty_int;
   empty_int.columns = 2;
   in.state["g"]["e"] = empty_int;
@@ -553,6 +589,36 @@ TEST(Checkpoint, ResultsAreRootAttributes) {
   H5Sclose(space);
   H5Dclose(ds);
   H5Fclose(f);
+}
+
+// Why: a damaged or hand-edited state must be refused when it is read, naming the dataset
+// and the row, before it reaches a stage (a NaN position hung CGAL's triangulation, a zero
+// mass froze time, a particle outside the plates ran to exit 0). Each edit below breaks one
+// rule of read_checkpoint on an otherwise valid scene.
+TEST(Checkpoint, ValuesOutOfRangeAreRefusedNamingDatasetAndRow) {
+  ScratchDir dir;
+  const std::string path = dir.file("x.h5");
+  auto refused = [&](const std::function<void(Scene&)>& change, const std::string& what) {
+    Scene s = random_scene(6, 21);
+    change(s);
+    write_checkpoint(path, s, sample_info());
+    expect_user_error([&] { read_checkpoint(path, nullptr, {}); }, {path + ": " + what});
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  refused([&](Scene& s) { s.particles.position[4].y() = nan; }, "/particles/position[4]");
+  refused([](Scene& s) { s.particles.mass[5] = 0; }, "/particles/mass[5] is 0");
+  refused([](Scene& s) { s.particles.radius[2] = -1e-5; }, "/particles/radius[2] is -1e-05");
+  refused([](Scene& s) { s.particles.inertia[1] = 0; }, "/particles/inertia[1]");
+  refused([](Scene& s) { s.particles.group[3] = 7; }, "/particles/group[3] is 7");
+  refused([](Scene& s) { s.particles.orientation[0].w() *= 2; }, "/particles/orientation[0]");
+  refused([](Scene& s) { s.cell.size.x() = -1e-3; }, "/cell/size[0] is -0.001");
+  refused([&](Scene& s) { s.cell.size.z() = nan; }, "/cell/size[2] is nan");
+  refused([](Scene& s) { s.particles.position[1].y() = s.plates[kTop].position.y(); },
+          "/particles/position[1] has y =");
+  refused([](Scene& s) { s.clock.step = -5; }, "attribute step is -5");
+  refused([](Scene& s) { s.contacts[0].shear_force.x() = INFINITY; }, "/contacts/shear_force[0]");
+  refused([&](Scene& s) { s.state["fluid"]["table"].real[3] = nan; },
+          "/fluid/table: element 3 is nan");
 }
 
 } // namespace

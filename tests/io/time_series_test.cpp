@@ -107,6 +107,7 @@ TEST(TimeSeries, SaveRestoreThroughCheckpoint) {
   ScratchDir dir;
   const TimeSeries ts = sample_series();
   Scene scene;
+  scene.plates[kTop].position.y() = 1e-3; // a valid (empty) state: the top plate above
   ts.save(scene);
   CheckpointInfo info;
   info.stage = "shear";
@@ -123,6 +124,7 @@ TEST(TimeSeries, SaveRestoreThroughCheckpoint) {
   // An empty series (a run interrupted before its first row) round-trips too.
   TimeSeries empty({{"step", "1"}, {"x", "m"}});
   Scene s2;
+  s2.plates[kTop].position.y() = 1e-3;
   empty.save(s2);
   write_checkpoint(dir.file("e.h5"), s2, info);
   TimeSeries empty_back({{"step", "1"}, {"x", "m"}});
@@ -142,6 +144,25 @@ TEST(TimeSeries, RestoreWithOtherColumnsIsUserError) {
   expect_user_error([&] { renamed.restore(scene); }, {"time series", "normal_stress"});
   TimeSeries fresh(std::vector<Column>{{"step", "1"}});
   expect_user_error([&] { fresh.restore(Scene{}); }, {"time series"});
+}
+
+// Why: a wall-clock column (inject's fluid_solve_time) differs between two runs of the same
+// bits; it is saved apart (/time_series/wall_clock, which gouge-compare leaves out), so the
+// simulated rows agree, and a resumed run still writes every column of the CSV.
+TEST(TimeSeries, WallClockColumnsAreSavedApart) {
+  TimeSeries ts({{"step", "1"}, {"solve_time", "s", true}, {"p", "Pa"}});
+  ts.add_row({1, 0.25, 10});
+  ts.add_row({2, 0.5, 20});
+  Scene scene;
+  ts.save(scene);
+  const auto& g = scene.state.at("time_series");
+  EXPECT_EQ(g.at("rows").columns, 2u);
+  EXPECT_EQ(g.at("rows").real, (std::vector<double>{1, 10, 2, 20}));
+  EXPECT_EQ(g.at("wall_clock").columns, 1u);
+  EXPECT_EQ(g.at("wall_clock").real, (std::vector<double>{0.25, 0.5}));
+  TimeSeries back({{"step", "1"}, {"solve_time", "s", true}, {"p", "Pa"}});
+  back.restore(scene);
+  EXPECT_EQ(back.data(), ts.data());
 }
 
 } // namespace

@@ -96,15 +96,16 @@ TEST(Compare, AttributesMissingObjectsAndIgnore) {
   EXPECT_NE(r.output.find("missing"), std::string::npos) << r.output;
 }
 
-// Bad input: a missing file or a non-HDF5 file exits 1 naming it; one file is a usage error.
+// Bad input: a missing file or a non-HDF5 file exits 2 ("could not compare", apart from
+// 1 "differ") naming it; one file is a usage error, also 2.
 TEST(Compare, BadInput) {
   const Files f = two_copies();
   RunResult r = run_program("compare", f.a.string() + " " + (f.dir / "nope.h5").string(), f.dir);
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("nope.h5"), std::string::npos);
   { std::ofstream(f.dir / "junk.h5") << "junk"; }
   r = run_program("compare", f.a.string() + " " + (f.dir / "junk.h5").string(), f.dir);
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("junk.h5"), std::string::npos);
-  EXPECT_EQ(run_program("compare", f.a.string(), f.dir).exit_code, 1);
+  EXPECT_EQ(run_program("compare", f.a.string(), f.dir).exit_code, 2);
 }

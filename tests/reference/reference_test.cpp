@@ -33,8 +33,13 @@ TEST(Reference, DryStagesMatchTheCommittedCheckpoints) {
       continue;
     }
     ASSERT_TRUE(fs::exists(reference)) << reference << " missing: regenerate the references";
-    const RunResult c = run_program(
-        "compare", out + " " + reference.string() + " --ignore code_version --ignore config_file", dir);
+    // input_sha256 (the run's identity, docs/robustness.md) is newer than the references; the
+    // states and every other attribute are compared to the bit.
+    const RunResult c =
+        run_program("compare",
+                    out + " " + reference.string() +
+                        " --ignore code_version --ignore config_file --ignore input_sha256",
+                    dir);
     EXPECT_EQ(c.exit_code, 0) << s.stage << " differs from its reference:\n" << c.output;
   }
 }
