@@ -372,6 +372,9 @@ void validate_values(const Reader& r, const Scene& scene, const CheckpointInfo& 
       if (!v[k].allFinite()) row(name, k, "is not finite");
   };
   const Particles& p = scene.particles;
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (p.id[k] < 0) // /contacts/pairs codes the plates as -1 and -2
+      row("/particles/id", k, "is " + std::to_string(p.id[k]) + ", must be >= 0");
   positive("/particles/radius", p.radius);
   positive("/particles/mass", p.mass);
   positive("/particles/inertia", p.inertia);

@@ -121,7 +121,9 @@ void check_output_path(const std::string& path, const OutputFiles& files) {
   const fs::path p(path);
   if (!files.extension.empty() && p.extension() != files.extension)
     throw UserError(path + ": " + flag + " must end in " + files.extension +
-                    " (the stage writes its time series beside it as <name>.csv)");
+                    (files.extension == ".h5"
+                         ? " (the stage writes its time series beside it as <name>.csv)"
+                         : ""));
   // Every file the run may write: the output and its siblings (resume, failed, snapshots, CSV).
   const fs::path folder = fs::absolute(p).parent_path();
   std::vector<std::string> patterns = {p.filename().string()};

@@ -216,6 +216,10 @@ def bad_input_cases(h):
                     ["/particles/velocity[2]"])
     checkpoint_case("B3-inject-plate-nan", "inject", shear, "plates/position", (1, 1), nan,
                     ["/plates/position[1]"], extra=inject_short)
+    # Found by bench-fuzz_checkpoints: a negative id ran the whole compaction, then the
+    # writer refused it (ids < 0 are the plates' codes in /contacts/pairs).
+    checkpoint_case("fuzz-compact-negative-id", "compact", gen, "particles/id", 3, -1,
+                    ["/particles/id[3]"])
     # B4: the overlap check skipped glued particles; a particle outside the gap ran.
     g = glued(shear, 1)
     check(len(g) >= 2, "the fixture's shear has fewer than two particles glued to the bottom")
