@@ -4,6 +4,7 @@
 #include "dem/neighbour_search.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace gouge {
@@ -54,6 +55,31 @@ void refuse_large_overlaps(const Scene& scene, double max_ratio, const std::stri
   throw UserError(input + ": particle " + std::to_string(w.i) + " overlaps " + other + " by " + b +
                   ", above " + key + " = " + std::to_string(max_ratio) +
                   " (the first step would blow the packing apart)");
+}
+
+double solid_fraction(const Scene& scene) {
+  double solid = 0;
+  for (double r : scene.particles.radius)
+    solid += 4.0 / 3.0 * M_PI * r * r * r;
+  return solid / (scene.gap() * scene.cell.area());
+}
+
+void refuse_implausible_packing(const Scene& scene, double max_ratio, const std::string& input,
+                                const std::string& key) {
+  // A generated sample starts at [sample] initial_solid_fraction >= 0.01 and compaction
+  // makes it denser; spheres cannot fill more than the space (0.74 at the densest). A cell
+  // or gap far off these (a hand-edited /cell/size x 1e6) would have the neighbour search
+  // bin an empty box for minutes.
+  const double f = solid_fraction(scene);
+  if (!(f >= kMinSolidFraction && f <= 1)) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "the spheres fill %.3g of the space between the plates (/cell/size, "
+                  "/plates/position), outside %.3g .. 1: not a packing",
+                  f, kMinSolidFraction);
+    throw UserError(input + ": " + b);
+  }
+  refuse_large_overlaps(scene, max_ratio, input, key);
 }
 
 } // namespace gouge

@@ -26,4 +26,15 @@ LargestOverlap largest_overlap(const Scene& scene);
 void refuse_large_overlaps(const Scene& scene, double max_ratio, const std::string& input,
                            const std::string& key);
 
+/// Volume of the spheres over the volume between the plates (gap x cell area).
+double solid_fraction(const Scene& scene);
+
+/// The least solid fraction a stage accepts: half the least [sample] initial_solid_fraction.
+inline constexpr double kMinSolidFraction = 0.005;
+
+/// Throws UserError naming `input` unless the solid fraction is within
+/// kMinSolidFraction .. 1, then refuse_large_overlaps.
+void refuse_implausible_packing(const Scene& scene, double max_ratio, const std::string& input,
+                                const std::string& key);
+
 } // namespace gouge

@@ -64,8 +64,8 @@ StageInput open_stage(const StageOptions& o, const std::vector<std::string>& acc
                       " (input_sha256 differs); resume with the same --in");
   } else if (!accepted.empty()) {
     s.scene = read_checkpoint(o.in, &s.input_info, accepted);
-    refuse_large_overlaps(s.scene, s.config.time.max_overlap_ratio, o.in,
-                          "[time] max_overlap_ratio");
+    refuse_implausible_packing(s.scene, s.config.time.max_overlap_ratio, o.in,
+                               "[time] max_overlap_ratio");
   }
   s.input_sha256 = in_sha;
   prepare_output_path(o.out, outputs, true);

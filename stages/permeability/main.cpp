@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
         o.config.empty() ? parse_scene_config(info.config_toml, o.in + ":/config_toml", o.set)
                          : load_scene_config(o.config, o.set);
     // The stages refuse such packings before their first step; so does the mesh here.
-    refuse_large_overlaps(scene, cfg.time.max_overlap_ratio, o.in, "[time] max_overlap_ratio");
+    refuse_implausible_packing(scene, cfg.time.max_overlap_ratio, o.in, "[time] max_overlap_ratio");
     if (csv.empty()) {
       std::filesystem::path p(o.in);
       csv = (p.parent_path() / (p.stem().string() + "-permeability.csv")).string();

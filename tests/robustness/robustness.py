@@ -220,6 +220,10 @@ def bad_input_cases(h):
     # writer refused it (ids < 0 are the plates' codes in /contacts/pairs).
     checkpoint_case("fuzz-compact-negative-id", "compact", gen, "particles/id", 3, -1,
                     ["/particles/id[3]"])
+    # Found by bench-fuzz_checkpoints: /cell/size x 1e6 had shear bin an empty box for
+    # minutes (a hang under the fuzz's 60 s timeout).
+    checkpoint_case("fuzz-shear-huge-cell", "shear", comp, "cell/size", 2, 660.0,
+                    ["/cell/size", "fill"])
     # B4: the overlap check skipped glued particles; a particle outside the gap ran.
     g = glued(shear, 1)
     check(len(g) >= 2, "the fixture's shear has fewer than two particles glued to the bottom")
