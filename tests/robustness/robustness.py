@@ -378,7 +378,7 @@ def fault_cases(h):
     comp, shear = h.fixture("compact.h5"), h.fixture("shear.h5")
     # Short runs with a resumable checkpoint every few steps, so that a signal often lands
     # during a checkpoint write; inject remeshes every 20 steps.
-    shear_args = ["--set", "shear.max_steps=1500", "--set", "shear.checkpoint_every=7"]
+    shear_args = ["--set", "shear.max_steps=6000", "--set", "shear.checkpoint_every=7"]
     inject_args = ["--set", "inject.max_steps=1000", "--set", "inject.checkpoint_every=7",
                    "--set", "inject.steps_per_pressure_step=100", "--set",
                    "inject.pressure_step=1e5", "--set", "inject.snapshot_pressures=[1e5]",
