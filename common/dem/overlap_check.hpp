@@ -17,12 +17,24 @@ struct LargestOverlap {
 };
 
 /// Over all particle pairs (periodic images included) and particle-plate pairs, through a
-/// cell list (O(N)). Pairs glued to the same plate exert no force and are left out.
+/// cell list (O(N)). Every pair counts, glued ones included (glued particles keep the
+/// small overlaps they had when glued; a larger one is a damaged input).
 LargestOverlap largest_overlap(const Scene& scene);
 
 /// Throws UserError naming `input` and the pair when the largest overlap exceeds
 /// `max_ratio` (the config key `key` sets it).
 void refuse_large_overlaps(const Scene& scene, double max_ratio, const std::string& input,
                            const std::string& key);
+
+/// Volume of the spheres over the volume between the plates (gap x cell area).
+double solid_fraction(const Scene& scene);
+
+/// The least solid fraction a stage accepts: half the least [sample] initial_solid_fraction.
+inline constexpr double kMinSolidFraction = 0.005;
+
+/// Throws UserError naming `input` unless the solid fraction is within
+/// kMinSolidFraction .. 1, then refuse_large_overlaps.
+void refuse_implausible_packing(const Scene& scene, double max_ratio, const std::string& input,
+                                const std::string& key);
 
 } // namespace gouge
