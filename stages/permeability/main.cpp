@@ -13,7 +13,7 @@
 #include "io/stage_cli.hpp"
 #include "io/time_series.hpp"
 #include "pfv/permeability.hpp"
-#include "pfv/pore_network_builder.hpp"
+#include "pfv/pfv_effect.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -63,10 +63,9 @@ int main(int argc, char** argv) {
                                         .string();
 
     pfv::MeshFrame frame = pfv::mesh_frame_of(scene);
-    pfv::NetworkOptions opt;
-    opt.viscosity = cfg.fluid.viscosity;
-    opt.min_fluid_fraction = cfg.fluid.min_fluid_fraction;
-    const pfv::PoreNetwork net = pfv::build_pore_network(std::move(frame), opt);
+    // The same network options as the pfv effect: viscosity, fluid fraction, the clamp.
+    const pfv::PoreNetwork net =
+        pfv::build_pore_network(std::move(frame), pfv::network_options(cfg.fluid));
     const pfv::PermeabilityResult r = pfv::measure_permeability(net, slabs);
 
     std::printf("%.6e %.6e %.6e\n", r.kx, r.ky, r.kz);
