@@ -1,6 +1,7 @@
 #include "core/parallel.hpp"
 
 #include <cstdlib>
+#include <dlfcn.h>
 
 namespace gouge {
 
@@ -15,6 +16,13 @@ std::ptrdiff_t min_parallel_items() {
     return static_cast<std::ptrdiff_t>(4096);
   }();
   return value;
+}
+
+void limit_blas_threads() {
+  if (std::getenv("OPENBLAS_NUM_THREADS")) return;
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
 }
 
 } // namespace gouge

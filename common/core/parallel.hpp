@@ -10,6 +10,14 @@
 namespace gouge {
 std::ptrdiff_t min_parallel_items();
 
+/// One BLAS thread unless the user set OPENBLAS_NUM_THREADS: the per-step pressure solves
+/// are small, and OpenBLAS threads on top of OpenMP's made them ~10x slower on 2 cores
+/// (a benchmark without this took 220-267 ms per coupled step where 26 ms was its figure).
+/// Every program calls it first, stages (run_stage) and benchmarks alike, so a shell
+/// that leaves the variable unset changes no figure. Looked up at run time, so nothing
+/// links against a particular BLAS.
+void limit_blas_threads();
+
 /// First item of thread t's share when n items are split evenly among `threads`
 /// (t = threads gives n).
 inline std::ptrdiff_t even_share_start(std::ptrdiff_t n, int t, int threads) {

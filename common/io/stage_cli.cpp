@@ -1,6 +1,7 @@
 #include "io/stage_cli.hpp"
 
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 
 #include <atomic>
 #include <cerrno>
@@ -74,18 +75,6 @@ void request_interrupt_for_test() {
   for (int k = 0; k < 5000 && !interrupt_requested(); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
-
-namespace {
-/// One BLAS thread unless the user set OPENBLAS_NUM_THREADS: the per-step pressure solves
-/// are small, and OpenBLAS threads on top of OpenMP's made them ~10x slower on 2 cores.
-/// Looked up at run time, so nothing links against a particular BLAS.
-void limit_blas_threads() {
-  if (std::getenv("OPENBLAS_NUM_THREADS")) return;
-  using SetThreads = void (*)(int);
-  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
-    set(1);
-}
-} // namespace
 
 bool interrupt_requested() {
   return g_interrupt.load(std::memory_order_relaxed);

@@ -9,6 +9,7 @@
 // contact_direct.hpp); a fifth argument `batched` times the batched path instead.
 #include "bench_scene.hpp"
 #include "config/scene_config.hpp"
+#include "core/parallel.hpp"
 #include "dem/contact_effect.hpp"
 #include "effects/simulation.hpp"
 #include "effects/stage_context.hpp"
@@ -24,6 +25,7 @@
 using namespace gouge;
 
 int main(int argc, char** argv) {
+  gouge::limit_blas_threads(); // as every stage does: the shell's setting changes no figure
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS] [batched]\n",
                  argv[0]);

@@ -5,6 +5,7 @@
 // forces, by the double-precision and the mixed-precision solve (with the
 // difference of their last pressures). The particles move by small random velocities (no DEM) so
 // that every fluid step solves a real right-hand side.
+#include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "pfv/pfv_effect.hpp"
 
@@ -116,6 +117,7 @@ std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
 } // namespace
 
 int main(int argc, char** argv) {
+  gouge::limit_blas_threads(); // as every stage does: the shell's setting changes no figure
   const Scene scene =
       testing::checkpoint_or_dense_packing(argc > 1 ? argv[1] : nullptr, "bench-pfv");
   const int steps = argc > 2 ? std::stoi(argv[2]) : 50;

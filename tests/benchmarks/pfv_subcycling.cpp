@@ -4,6 +4,7 @@
 // modulus and time step, water) is shaken and its bottom plate's pressure is
 // raised to 0.1 MPa at t = 0 (the injection's step); every variant runs the
 // same steps and is compared with solve_interval = 1, remesh_interval = 100.
+#include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "pfv/pfv_effect.hpp"
 
@@ -45,6 +46,7 @@ Result run(const Scene& start, std::int64_t solve_interval, std::int64_t remesh_
 } // namespace
 
 int main(int argc, char** argv) {
+  gouge::limit_blas_threads(); // as every stage does: the shell's setting changes no figure
   const int steps = argc > 1 ? std::stoi(argv[1]) : 1000;
   pfv::testing::RandomPackingSpec spec;
   spec.count = 500;

@@ -5,6 +5,7 @@
 // each the fastest and the median of `repeats` calls, with the factor's size
 // and the memory it streams per call, and the machine's streaming read rate. The machine's noise (a
 // VM) moves single calls by 20%; the fastest of many is the figure to compare.
+#include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "dem/time_step.hpp"
 #include "pfv/pore_network_builder.hpp"
@@ -39,6 +40,7 @@ std::pair<double, double> time_calls(int repeats, F&& f) {
 } // namespace
 
 int main(int argc, char** argv) {
+  gouge::limit_blas_threads(); // as every stage does: the shell's setting changes no figure
   const Scene scene =
       testing::checkpoint_or_dense_packing(argc > 1 ? argv[1] : nullptr, "bench-pressure_solve");
   const int repeats = argc > 2 ? std::stoi(argv[2]) : 40;

@@ -9,6 +9,7 @@
 #include "bench_scene.hpp"
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
+#include "core/parallel.hpp"
 #include "dem/contact_effect.hpp"
 #include "effects/simulation.hpp"
 #include "effects/stage_context.hpp"
@@ -51,6 +52,7 @@ double time_steps(Simulation& sim, int steps, const char* label) {
 } // namespace
 
 int main(int argc, char** argv) {
+  gouge::limit_blas_threads(); // as every stage does: the shell's setting changes no figure
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s CHECKPOINT.h5 [CONFIG.toml] [STEPS] [THREADS]\n", argv[0]);
     return 1;

@@ -18,7 +18,11 @@ from sweep_support import BASE, BIN, ENV, FAILING_STATES, compare, failing_spec_
 
 # The attributes that name the config a run read (base + --set by hand, the instance's
 # normal form in the sweep), not what it computed.
-CONFIG_ATTRS = ["config_toml", "config_sha256", "config_file", "config_overrides"]
+# The attributes that name how a run was given its config and input, not what it computed:
+# input_sha256 hashes the input file's bytes, and those hold the path the config was given
+# by (config_file), which differs between the sweep's instance folders and the hand run.
+CONFIG_ATTRS = ["config_toml", "config_sha256", "config_file", "config_overrides",
+                "input_sha256"]
 TIMING_COLUMNS = {"fluid_solve_time [s]"}
 
 

@@ -95,8 +95,9 @@ class SlurmEngine(unittest.TestCase):
     def test_3_a_shear_killed_at_its_time_limit_resumes_identically(self):
         # A slow shear of seed 1 (its generate and compact are the local run's, shared),
         # long enough to outlast a 1-minute limit: Slurm checks limits every 30 s, so the
-        # SIGTERM comes 60-90 s in; the steps are set for about 120 s at the speed measured
-        # here just before.
+        # SIGTERM comes 60-90 s in; the steps are set for about 200 s at the speed measured
+        # here just before (the probe shares the machine with other tests, the run may not:
+        # at 120 s a run twice as fast as its probe finished before the limit).
         if not os.path.isdir(self.local):
             self.test_1_the_same_table_as_the_local_engine()
         def seed_1(d):
@@ -113,7 +114,7 @@ class SlurmEngine(unittest.TestCase):
                 "shear.min_strain=0.6", "--set", "shear.max_steps=40000"]
         t0 = time.time()
         subprocess.run(argv, env=ENV, capture_output=True, check=True)
-        steps = int(40000 / (time.time() - t0) * 120)
+        steps = int(40000 / (time.time() - t0) * 200)
         text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
             '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
             'stages = ["generate", "compact", "shear", "inject"]',
