@@ -12,7 +12,7 @@ stages, and fill the disk half way through a write (ulimit -f): the previous fil
 a resumable checkpoint exists where one is promised, and --resume agrees with an uninterrupted
 run to the bit, as gouge-compare reports it.
 
-usage: robustness.py --bin BUILD/bin --source SOURCE [--only bad|faults] [--keep] [-k NAME]
+usage: robustness.py --bin BUILD/bin --source SOURCE [--only bad|faults] [--keep]
 """
 import argparse
 import hashlib
@@ -384,8 +384,13 @@ def fault_cases(h):
                    "inject.pressure_step=1e5", "--set", "inject.snapshot_pressures=[1e5]",
                    "--set", "fluid.remesh_interval=20", "--set", "output.csv_interval=50"]
 
+    # compact writes its resumable checkpoint on a signal only (it has no checkpoint_every).
+    compact_args = ["--set", "compact.max_steps=40000"]
+    gen = h.fixture("generate.h5")
+
     def args_of(stage):
-        return (shear_args, comp) if stage == "shear" else (inject_args, shear)
+        return {"compact": (compact_args, gen), "shear": (shear_args, comp),
+                "inject": (inject_args, shear)}[stage]
 
     def whole_run(stage):
         """An uninterrupted run in its own folder, run.h5 (once per stage)."""
@@ -460,7 +465,7 @@ def fault_cases(h):
                    f"{', '.join(names)} identical"
         return fn
 
-    for stage in ["shear", "inject"]:
+    for stage in ["compact", "shear", "inject"]:
         for sig, count, label in [(signal.SIGKILL, 1, "sigkill"), (signal.SIGTERM, 1, "sigterm"),
                                   (signal.SIGTERM, 2, "double-sigterm")]:
             for delay in [0.3, 1.0]:
