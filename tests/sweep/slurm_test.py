@@ -150,8 +150,9 @@ class SlurmEngine(unittest.TestCase):
             self.assertIn("--resume", f.read())
         ref_out = reference.communicate()[0]
         self.assertEqual(reference.returncode, 0, ref_out)
+        # input_sha256 hashes each folder's own compact.h5, which names its config's path.
         code, text = compare(os.path.join(self.local, shear["instance"], "shear.h5"),
-                             os.path.join(inst, "shear.h5"))
+                             os.path.join(inst, "shear.h5"), ["input_sha256"])
         self.assertEqual(code, 0, text)
         with open(os.path.join(self.local, shear["instance"], "shear.csv")) as a, \
                 open(os.path.join(inst, "shear.csv")) as b:
