@@ -33,10 +33,11 @@ Observables measure(const Scene& s, double tan_phi, double band_exclusion) {
   std::int64_t n_free = 0;
   for (std::size_t p = 0; p < P.size(); ++p) {
     const double r = P.radius[p];
-    solid += 4.0 / 3.0 * M_PI * r * r * r;
+    const double volume = 4.0 / 3.0 * M_PI * r * r * r;
+    solid += volume;
     if (b > a) solid_band += sphere_slab_volume(P.position[p].y(), r, a, b);
     if (!P.is_free(p)) continue;
-    solid_free += 4.0 / 3.0 * M_PI * r * r * r;
+    solid_free += volume;
     ++n_free;
     o.kinetic_energy += 0.5 * P.mass[p] * P.velocity[p].squaredNorm() +
                         0.5 * P.inertia[p] * P.angular_velocity[p].squaredNorm();

@@ -67,8 +67,9 @@ void record_slip_onset(const TimeSeries& series, CheckpointInfo& info) {
   }
   const SlipOnset o = slip_onset(rows, kOnsetFactor);
   info.labels["onset_definition"] =
-      "slip velocity above 10 x the creep velocity (median of the completed levels' median "
-      "row velocities), log v interpolated between rows; pressures at that time";
+      "slip velocity above " + std::to_string(int(kOnsetFactor)) +
+      " x the creep velocity (median of the completed levels' median row velocities), log v "
+      "interpolated between rows; pressures at that time";
   if (!o.found) return;
   info.results["onset_pore_pressure"] = o.mean_pore_pressure;
   info.results["onset_imposed_pressure"] = o.imposed_pressure;

@@ -111,9 +111,10 @@ class LocalEngine(unittest.TestCase):
                 s = inst.split("-")[0]
                 a = os.path.join(mine if s == "inject" else hand, f"{s}.h5")
                 b = os.path.join(self.out, inst, f"{s}.h5")
-                # The time series (checkpoint and CSV) holds the fluid solve's wall time:
-                # it is compared column by column without that one.
-                code, text = compare(a, b, CONFIG_ATTRS + ["/time_series/rows"])
+                # The checkpoint keeps the fluid solve's wall time apart
+                # (/time_series/wall_clock, which gouge-compare leaves out), so the simulated
+                # rows compare bit for bit; the CSV is compared without that column.
+                code, text = compare(a, b, CONFIG_ATTRS)
                 self.assertEqual(code, 0, f"{inst}:\n{text}")
                 if s != "generate":  # generate writes no time series
                     self.assertEqual(csv_without_timings(a), csv_without_timings(b), inst)
