@@ -197,6 +197,13 @@ void read_inject(TableReader r, InjectParams& p) {
       r.numbers("snapshot_pressures", p.snapshot_pressures, Range::non_negative());
   p.checkpoint_every = r.integer("checkpoint_every", p.checkpoint_every, 0);
   p.max_steps = r.integer("max_steps", p.max_steps, 0);
+  p.relax_max_steps = r.integer("relax_max_steps", p.relax_max_steps, 0);
+  p.relax_damping = r.number("relax_damping", p.relax_damping, {0, 1, false, true});
+  p.relax_tolerance = r.number("relax_tolerance", p.relax_tolerance, {0, 1, true, true});
+  p.relax_plate_velocity =
+      r.number("relax_plate_velocity", p.relax_plate_velocity, Range::positive());
+  p.relax_check_interval = r.integer("relax_check_interval", p.relax_check_interval, 1);
+  p.relax_max_velocity = r.number("relax_max_velocity", p.relax_max_velocity, Range::positive());
   r.finish();
 }
 

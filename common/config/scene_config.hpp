@@ -129,7 +129,16 @@ struct InjectParams { // [inject], gouge-inject
   double slip_after_rupture = 0.1e-3;          ///< m, run this much slip past the trigger
   std::vector<double> snapshot_pressures{5e5}; ///< Pa, creep snapshots (end of these levels)
   std::int64_t checkpoint_every = 0;
-  std::int64_t max_steps = 0;
+  std::int64_t max_steps = 0; ///< steps of the pressure phase (after the relaxation); 0 = none
+  // The relaxation before the first pressure level (dem/shear_relaxation.hpp): dry (no
+  // pfv), damped, the shear servo capped at relax_max_velocity, until the interval means
+  // of tau and of the plate velocity settle.
+  std::int64_t relax_max_steps = 100000;   ///< steps; 0 = no relaxation (pressure from step 1)
+  double relax_damping = 0.3;              ///< Cundall lambda while relaxing
+  double relax_tolerance = 1e-3;           ///< |<tau> - tau_target| / tau_target to end it
+  double relax_plate_velocity = 1e-4;      ///< m/s, |<v_x>| of the top plate to end it
+  std::int64_t relax_check_interval = 100; ///< steps per mean of the end test
+  double relax_max_velocity = 0.1;         ///< m/s, the shear servo's cap while relaxing
 };
 
 struct PostParams {                        // [post], gouge-post

@@ -62,9 +62,13 @@ StageOutcome run_stage_loop(Simulation& sim, TimeSeries& series, const StageLoop
   if (series.rows() == 0) series.add_row(hooks.row(scene));
   auto last_csv = std::chrono::steady_clock::now();
   // Tests of interruption: GOUGE_TEST_INTERRUPT_STEP=k sends this process SIGINT before
-  // step k of the stage, through the real handler (a deterministic Ctrl-C).
+  // step k of the stage, through the real handler (a deterministic Ctrl-C); with
+  // GOUGE_TEST_INTERRUPT_LOOP=name, only in the loop of that name (a stage of two loops,
+  // like inject's relaxation and pressure steps, counts each from its own start).
   const char* env = std::getenv("GOUGE_TEST_INTERRUPT_STEP");
-  const std::int64_t k_interrupt_at = env && *env ? std::atoll(env) : -1;
+  const char* loop = std::getenv("GOUGE_TEST_INTERRUPT_LOOP");
+  const bool this_loop = !loop || !*loop || s.stage == loop;
+  const std::int64_t k_interrupt_at = env && *env && this_loop ? std::atoll(env) : -1;
   try {
     while (true) {
       if (s.max_steps > 0 && since_start() >= s.max_steps) {

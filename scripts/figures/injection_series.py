@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The injection time series from gouge-inject's CSV, against the time since the
-injection start (the CSV's first row): imposed and mean pore pressure; friction
+injection start (the start of the pressure steps; the relaxation before it is shaded, at
+negative times): imposed and mean pore pressure; friction
 (tau / sigma_n and tau / sigma'_n); slip; and the slip velocity on a log scale (creep
 at 1e-4 m/s is invisible on a linear axis next to 1 m/s of slip). Rows where the top
 plate runs backwards (negative slip velocity) are drawn as |v| with open markers.
@@ -28,7 +29,11 @@ def main():
     s = gf.Series(args.csv)
     s.require(*COLUMNS)
     marks = [gf.Checkpoint(path, stage="inject") for path in args.snapshots]
-    t0 = s["time"][0]
+    # The pressure steps start at the relaxation's last row (a "relaxing" column, newer
+    # CSVs) or at the first row; the relaxation is drawn at negative times, shaded.
+    relaxing = s["relaxing"] if s.has("relaxing") else np.zeros(len(s["time"]))
+    start = int(np.nonzero(relaxing)[0][-1]) if relaxing.any() else 0
+    t0 = s["time"][start]
     t = (s["time"] - t0) * 1e3  # ms
 
     fig, ax = plt.subplots(4, 1, figsize=(8, 10), sharex=True, constrained_layout=True)
@@ -70,6 +75,11 @@ def main():
                        xytext=(2, -10), textcoords="offset points", fontsize=7, color="0.35")
     for a in ax:
         a.grid(alpha=0.3)
+        if start > 0:
+            a.axvspan(t[0], 0, color="0.85", alpha=0.6, lw=0)
+    if start > 0:
+        ax[0].annotate("relaxation", (0.5 * t[0], 0.5), xycoords=("data", "axes fraction"),
+                       ha="center", fontsize=8, color="0.35")
     gf.save(fig, args.out, args.quiet)
 
 

@@ -1,17 +1,23 @@
 // gouge-inject: the pore-pressure-step creep test of the paper. From the sheared steady
-// state, the shear stress is held at shear_stress_ratio × tau_ss (dead load on the top
-// plate), σ_n at [compact] normal_stress (servo on contacts + fluid), and the pore
-// pressure imposed on the bottom plate's cells rises by pressure_step every
-// steps_per_pressure_step steps from 0, no flux elsewhere, with the semi-implicit DEM-PFV
-// coupling (SI eqs. 8-9), until the layer slips: the rupture trigger fires when the mean
-// slip velocity over a time-series interval exceeds rupture_slip_velocity.
-// Snapshots for analysis: <stem>-start.h5 (P = 0), <stem>-creep-<kPa>kPa.h5 (end of the
-// pressure levels in snapshot_pressures), <stem>-rupture.h5 (at the trigger).
+// state, the shear stress is held at shear_stress_ratio × tau_ss (servo on the top
+// plate's x velocity), σ_n at [compact] normal_stress (servo on contacts + fluid).
+// 1. Relaxation (relax_max_steps > 0): dry and damped (relax_damping), the shear servo
+//    capped at relax_max_velocity, until the interval means of τ and of the plate's x
+//    velocity settle at the target and at rest (dem/shear_relaxation.hpp), as the
+//    authors' group does before its injections.
+// 2. Pressure steps: the pore pressure imposed on the bottom plate's cells rises by
+//    pressure_step every steps_per_pressure_step steps from 0, no flux elsewhere, with the
+//    semi-implicit DEM-PFV coupling (SI eqs. 8-9), until the layer slips: the rupture
+//    trigger fires when the mean slip velocity over a time-series interval exceeds
+//    rupture_slip_velocity. Particle rotations are counted from this phase's start.
+// Snapshots for analysis: <stem>-start.h5 (P = 0, relaxed), <stem>-creep-<kPa>kPa.h5 (end
+// of the pressure levels in snapshot_pressures), <stem>-rupture.h5 (at the trigger).
 #include "core/errors.hpp"
 #include "dem/analysis_slip_onset.hpp"
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
 #include "dem/plate_stress_mean.hpp"
+#include "dem/shear_relaxation.hpp"
 #include "dem/time_step.hpp"
 #include "effects/stage_context.hpp"
 #include "effects/stage_loop.hpp"
@@ -22,6 +28,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 using namespace gouge;
 
@@ -29,12 +36,15 @@ namespace {
 
 /// Progress of the test kept in the scene state, so a resumed run continues it exactly.
 struct InjectState {
+  static constexpr std::size_t kSize = 14;
   std::vector<double>& v;
   explicit InjectState(Scene& s) : v(s.state["inject"]["progress"].real) {
-    if (v.size() != 9) v.assign(9, 0.0);
+    if (v.size() != kSize) v.assign(kSize, 0.0);
   }
-  // 0 start step, 1 slip at start, 2 fired (0/1), 3 critical pressure, 4 slip at trigger,
-  // 5 slip at the last row, 6 time at the last row, 7 snapshots written (count), 8 started
+  // 0 pressure start step, 1 slip at the stage start, 2 fired (0/1), 3 critical pressure,
+  // 4 slip at trigger, 5 slip at the last row, 6 time at the last row, 7 snapshots written
+  // (count), 8 started (0/1), 9 relaxation over (0/1), 10 relaxation start step,
+  // 11 relaxation settled (0/1), 12 plate position at the pressure start, 13 its time
   double& start_step() { return v[0]; }
   double& start_slip() { return v[1]; }
   double& fired() { return v[2]; }
@@ -44,7 +54,22 @@ struct InjectState {
   double& row_time() { return v[6]; }
   double& snapshots() { return v[7]; }
   double& started() { return v[8]; }
+  double& relaxed() { return v[9]; }
+  double& relax_start_step() { return v[10]; }
+  double& relax_settled() { return v[11]; }
+  double& pressure_start_slip() { return v[12]; }
+  double& pressure_start_time() { return v[13]; }
 };
+
+/// The relaxation's effects: the stage's without the fluid (no pressure yet, and the
+/// group's protocol relaxes dry), with Cundall damping at relax_damping.
+std::vector<std::string> relaxation_effects(const InjectParams& ip) {
+  std::vector<std::string> names;
+  for (const auto& n : ip.effects)
+    if (n != "pfv" && n != "damping") names.push_back(n);
+  if (ip.relax_damping > 0) names.push_back("damping");
+  return names;
+}
 
 /// The onset of fast slip read from the whole series (a resumed run has it all): the
 /// pressure at fixed slip velocities, and where the velocity leaves the creep by a factor
@@ -52,7 +77,11 @@ struct InjectState {
 void record_slip_onset(const TimeSeries& series, CheckpointInfo& info) {
   constexpr double kOnsetFactor = 10;
   InjectionRows rows;
-  for (std::size_t r = 0; r < series.rows(); ++r) {
+  // The pressure phase's rows, from the relaxation's last row (the pressure start) on.
+  std::size_t first = 0;
+  for (std::size_t r = 0; r < series.rows(); ++r)
+    if (series.at(r, "relaxing") != 0) first = r;
+  for (std::size_t r = first; r < series.rows(); ++r) {
     rows.time.push_back(series.at(r, "time"));
     rows.imposed_pressure.push_back(series.at(r, "imposed_pressure"));
     rows.mean_pore_pressure.push_back(series.at(r, "mean_pore_pressure"));
@@ -104,27 +133,44 @@ int main(int argc, char** argv) {
                       ", must be finite and > 0 (the shear stress the test holds)");
     scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
                                       cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
+    if (o.resume) {
+      const auto& progress = scene.state["inject"]["progress"].real;
+      if (progress.size() != InjectState::kSize)
+        throw UserError(resume_path(o.out) + ": state inject/progress has " +
+                        std::to_string(progress.size()) + " values, not " +
+                        std::to_string(InjectState::kSize) +
+                        " (written by another version of gouge-inject); run without --resume");
+    }
     InjectState st(scene);
-    if (!o.resume) {
-      // Rotations are accumulated from the injection start (SI §2.2).
+    // The pressure phase begins here: rotations are accumulated from the injection start
+    // (SI §2.2), the pressure levels and the trigger count from this step.
+    auto begin_pressure_phase = [&] {
       for (auto& r : scene.particles.rotation)
         r.setZero();
-      scene.state.erase("fluid");
-      st.v.assign(9, 0.0);
+      st.relaxed() = 1;
       st.start_step() = double(scene.clock.step);
+      st.pressure_start_slip() = scene.plates[kTop].position.x();
+      st.pressure_start_time() = scene.clock.time;
+    };
+    if (!o.resume) {
+      scene.state.erase("fluid");
+      st.v.assign(InjectState::kSize, 0.0);
+      st.relax_start_step() = double(scene.clock.step);
       st.start_slip() = scene.plates[kTop].position.x();
       st.row_slip() = st.start_slip();
       st.row_time() = scene.clock.time;
+      if (ip.relax_max_steps == 0) begin_pressure_phase();
     }
-    const std::int64_t start = static_cast<std::int64_t>(st.start_step());
-    Simulation sim(scene, build_effects(ip.effects, stage_context(cfg, scene, "inject", tau_ss),
-                                        "[inject] effects"));
-    auto* fluid = sim.find<pfv::PfvEffect>();
+    // Set when the pressure phase begins (the fluid's mesh is made from its first state).
+    std::int64_t start = static_cast<std::int64_t>(st.start_step());
+    std::optional<Simulation> sim;
+    pfv::PfvEffect* fluid = nullptr;
     const double tan_phi = std::tan(cfg.material.friction_angle_rad);
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
+    // No pressure before the pressure phase (the relaxation's rows report 0).
     auto level_pressure = [&](std::int64_t k) {
-      return double(k / ip.steps_per_pressure_step) * ip.pressure_step;
+      return st.relaxed() == 0 ? 0.0 : double(k / ip.steps_per_pressure_step) * ip.pressure_step;
     };
     // The pressure the next step will impose (set after each step for the next one) ...
     auto imposed = [&](const Scene& s) { return level_pressure(s.clock.step - start); };
@@ -134,9 +180,6 @@ int main(int argc, char** argv) {
     auto applied = [&](const Scene& s) {
       return level_pressure(std::max<std::int64_t>(s.clock.step - start - 1, 0));
     };
-    fluid->set_plate_pressure(kBottom, imposed(scene));
-    fluid->set_no_flux(kTop);
-
     CheckpointInfo info = output_info(in, "inject");
     info.results["tau_ss_input"] = tau_ss;
     info.results["shear_stress_target"] = ip.shear_stress_ratio * tau_ss;
@@ -158,6 +201,7 @@ int main(int argc, char** argv) {
                        {"contacts", "1"},
                        {"sliding_contacts", "1"},
                        {"kinetic_energy", "J"},
+                       {"relaxing", "1"},
                        {"fluid_solve_time", "s", true}});
     if (o.resume) series.restore(scene);
     // Snapshots are pending until the run completes (stage_io.hpp): a killed or failed run
@@ -167,20 +211,15 @@ int main(int argc, char** argv) {
       CheckpointInfo i = info;
       i.labels["snapshot"] = tag;
       i.results["imposed_pressure"] = applied(scene);
-      sim.save_state();
+      sim->save_state();
       series.save(scene); // the injection's rows so far, resumed or not
       write_checkpoint(pending_path(path), scene, i);
       st.snapshots() += 1;
     };
-    if (st.started() == 0) {
-      discard_pending_snapshots(o.out);
-      snapshot("start");
-      st.started() = 1;
-    }
-
     // Effective normal stress on the top plate: total minus the fluid's share (on the
     // plate face and on the glued particles).
     auto fluid_normal_stress = [&](const Scene& s) {
+      if (!fluid) return 0.0; // the relaxation is dry
       double f = fluid->plate_forces()[kTop].y();
       const auto pf = fluid->particle_forces();
       for (std::size_t p = 0; p < s.particles.size(); ++p)
@@ -200,7 +239,7 @@ int main(int argc, char** argv) {
                                  : s.plates[kTop].velocity.x();
       st.row_slip() = s.plates[kTop].position.x();
       st.row_time() = s.clock.time;
-      const auto ps = fluid->pressure_stats();
+      const auto ps = fluid ? fluid->pressure_stats() : pfv::PressureStats{};
       return std::vector<double>{double(s.clock.step),
                                  s.clock.time,
                                  applied(s),
@@ -219,8 +258,70 @@ int main(int argc, char** argv) {
                                  double(ob.contacts + ob.plate_contacts),
                                  double(ob.sliding),
                                  ob.kinetic_energy,
-                                 fluid->timings().solve};
+                                 st.relaxed() == 0 ? 1.0 : 0.0,
+                                 fluid ? fluid->timings().solve : 0.0};
     };
+    const StageLoopSettings ls =
+        stage_loop_settings("inject", o, cfg.output, ip.max_steps, ip.checkpoint_every);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::int64_t step0 = scene.clock.step;
+
+    if (st.relaxed() == 0) {
+      // Dry and damped, the shear servo capped: τ settles at the target with the plate at
+      // rest before any pressure is imposed (dem/shear_relaxation.hpp).
+      SceneConfig relax_cfg = cfg;
+      relax_cfg.shear_stress_servo.max_velocity =
+          std::min(cfg.shear_stress_servo.max_velocity, ip.relax_max_velocity);
+      EffectContext context = stage_context(relax_cfg, scene, "inject", tau_ss);
+      context.damping = ip.relax_damping;
+      Simulation relax(scene, build_effects(relaxation_effects(ip), context, "[inject] effects"));
+      const double target = ip.shear_stress_ratio * tau_ss;
+      ShearRelaxation settling(scene, {target, ip.relax_tolerance, ip.relax_plate_velocity});
+      ShearRelaxationInterval last;
+      auto settled = [&](const Scene&) {
+        last = settling.take();
+        return last.settled;
+      };
+      auto relax_status = [&](const Scene&) {
+        char b[160];
+        std::snprintf(b, sizeof b, "relaxing: <tau>/target - 1 = %.2e, <v_x> = %.2e m/s",
+                      last.relative_error, last.mean_plate_velocity);
+        return std::string(b);
+      };
+      auto relax_step = [&](Scene& s) {
+        plate_means.accumulate(s);
+        settling.accumulate(s);
+      };
+      const StageLoopSettings rls =
+          stage_loop_settings("inject-relaxation", o, cfg.output, ip.relax_max_steps,
+                              ip.checkpoint_every, ip.relax_check_interval);
+      const StageOutcome r =
+          run_stage_loop(relax, series, rls, info, {row, settled, relax_status, relax_step});
+      if (series.at(series.rows() - 1, "step") != double(scene.clock.step))
+        series.add_row(row(scene)); // the relaxation's last row: the pressure start
+      relax.save_state(); // the servos' integrals, which the pressure phase's servos take up
+      st.relax_settled() = r == StageOutcome::Done ? 1 : 0;
+      if (r != StageOutcome::Done)
+        std::fprintf(stderr,
+                     "gouge-inject: warning: the relaxation did not settle within "
+                     "[inject] relax_max_steps = %lld (last interval: <tau>/target - 1 = %.2e, "
+                     "<v_x> = %.2e m/s); the pressure steps start anyway\n",
+                     static_cast<long long>(ip.relax_max_steps), last.relative_error,
+                     last.mean_plate_velocity);
+      begin_pressure_phase();
+    }
+    start = static_cast<std::int64_t>(st.start_step());
+    sim.emplace(scene, build_effects(ip.effects, stage_context(cfg, scene, "inject", tau_ss),
+                                     "[inject] effects"));
+    fluid = sim->find<pfv::PfvEffect>();
+    fluid->set_plate_pressure(kBottom, imposed(scene));
+    fluid->set_no_flux(kTop);
+    if (st.started() == 0) {
+      discard_pending_snapshots(o.out);
+      snapshot("start");
+      st.started() = 1;
+    }
+
     std::size_t next_snapshot = 0;
     std::vector<double> snap_p = ip.snapshot_pressures;
     std::sort(snap_p.begin(), snap_p.end());
@@ -269,13 +370,8 @@ int main(int argc, char** argv) {
                     s.plates[kTop].velocity.x());
       return std::string(b);
     };
-    const StageLoopSettings ls =
-        stage_loop_settings("inject", o, cfg.output, ip.max_steps, ip.checkpoint_every);
-
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::int64_t step0 = scene.clock.step;
     const StageOutcome outcome =
-        run_stage_loop(sim, series, ls, info, {row, done, status, each_step});
+        run_stage_loop(*sim, series, ls, info, {row, done, status, each_step});
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::int64_t steps = scene.clock.step - step0;
@@ -284,12 +380,16 @@ int main(int argc, char** argv) {
     record_slip_onset(series, info);
     info.results["final_imposed_pressure"] = applied(scene);
     info.results["slip"] = scene.plates[kTop].position.x() - st.start_slip();
+    info.results["relaxation_steps"] = st.start_step() - st.relax_start_step();
+    info.results["relaxation_settled"] = st.relax_settled();
+    info.results["relaxation_slip"] = st.pressure_start_slip() - st.start_slip();
+    info.results["pressure_start_time"] = st.pressure_start_time();
     info.results["dt"] = scene.clock.dt;
     std::string files;
     for (const auto& f : pending_snapshots(o.out))
       files += (files.empty() ? "" : ";") + f;
     info.labels["snapshots_this_run"] = files;
-    sim.save_state();
+    sim->save_state();
     series.save(scene);
     series.write_csv(sibling_path(o.out, "", ".csv"));
     write_checkpoint(o.out, scene, info);

@@ -121,6 +121,26 @@ TEST(Config, ConductanceClampIsNoneOrYade) {
       "scene.toml: [fluid] conductance_clamp_max_ratio: must be >= conductance_clamp_min_ratio");
 }
 
+// The injection's relaxation (issue 25, item 3): on by default with the group's damping and
+// tolerance; relax_max_steps = 0 turns it off; each key is range-checked by name.
+TEST(Config, InjectRelaxationKeys) {
+  const SceneConfig d = parse_scene_config(kGood, "scene.toml", {});
+  EXPECT_EQ(d.inject.relax_max_steps, 100000);
+  EXPECT_EQ(d.inject.relax_damping, 0.3);
+  EXPECT_EQ(d.inject.relax_tolerance, 1e-3);
+  EXPECT_EQ(
+      parse_scene_config(kGood, "scene.toml", {"inject.relax_max_steps=0"}).inject.relax_max_steps,
+      0);
+  for (const char* bad : {"inject.relax_damping=1", "inject.relax_tolerance=0",
+                          "inject.relax_plate_velocity=-1", "inject.relax_check_interval=0",
+                          "inject.relax_max_velocity=0", "inject.relax_max_steps=-5"}) {
+    const std::string key = std::string(bad).substr(7, std::string(bad).find('=') - 7);
+    EXPECT_NE(error_of(kGood, {bad}).find("scene.toml: [inject] " + key + ": must be"),
+              std::string::npos)
+        << bad << ": " << error_of(kGood, {bad});
+  }
+}
+
 // Effects lists are checked when the config is read (gouge-config and gouge-generate refuse a
 // bad one, not the stage that builds them hours later): known names, each once, and the
 // effects without which the stage idles to max_steps.

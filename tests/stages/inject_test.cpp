@@ -62,12 +62,62 @@ TEST(Inject, RowsReportThePressureTheStateWasComputedUnder) {
   ASSERT_GE(step, 0);
   ASSERT_GE(imposed, 0);
   ASSERT_GE(mean, 0);
-  ASSERT_GE(t->rows(), 6u);
-  const double start = t->columns[step][0];
-  for (std::size_t k = 1; k < t->rows(); ++k) {
+  // The pressure phase starts at the relaxation's last row.
+  const int relaxing = t->find("relaxing");
+  ASSERT_GE(relaxing, 0);
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < t->rows(); ++k)
+    if (t->columns[relaxing][k] != 0) first = k;
+  ASSERT_GE(t->rows(), first + 6);
+  const double start = t->columns[step][first];
+  for (std::size_t k = first + 1; k < t->rows(); ++k) {
     const auto n = static_cast<std::int64_t>(t->columns[step][k] - start);
     ASSERT_EQ(n % 100, 0) << "row " << k;
     EXPECT_DOUBLE_EQ(t->columns[imposed][k], double((n - 1) / 100) * 1e5) << "row " << k;
     EXPECT_NEAR(t->columns[mean][k], t->columns[imposed][k], 2e4) << "row " << k;
   }
+}
+
+// The relaxation before the pressure steps (dem/shear_relaxation.hpp) ends at the first
+// check interval whose means meet both criteria: |<tau> - tau_target| <= 1e-3 tau_target
+// and |<v_x>| <= relax_plate_velocity. With a row every check interval (100 steps), each
+// relaxing row holds the same interval means the test used (the row's tau is the plate
+// stress mean over its steps, its slip velocity the plate's displacement over its time),
+// so the last relaxing row meets both (to rounding: 1e-9 relative) and no earlier one
+// does; no pressure is imposed while relaxing, and the steps counted match the rows.
+TEST(Inject, RelaxationEndsWhenTauAndThePlateSettle) {
+  const StageChain c = stage_chain("shear", "inject-relaxation");
+  const std::string out = (c.dir / "inject.h5").string();
+  const RunResult r =
+      run_program("inject",
+                  "--config " + kConfig + " --quiet --in " + c.shear + " --out " + out +
+                      " --set inject.max_steps=300 --set output.csv_interval=100"
+                      " --set inject.relax_check_interval=100",
+                  c.dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  CheckpointInfo info;
+  read_checkpoint(out, &info, {});
+  ASSERT_EQ(info.results.at("relaxation_settled"), 1.0);
+  const double target = info.results.at("shear_stress_target");
+  const double v_max = 1e-4; // relax_plate_velocity's default
+  const auto t = read_series_csv((c.dir / "inject.csv").string());
+  ASSERT_TRUE(t.has_value());
+  const int step = t->find("step"), relaxing = t->find("relaxing"), tau = t->find("shear_stress"),
+            v = t->find("slip_velocity"), imposed = t->find("imposed_pressure");
+  std::size_t last = 0;
+  for (std::size_t k = 0; k < t->rows(); ++k)
+    if (t->columns[relaxing][k] != 0) {
+      last = k;
+      EXPECT_EQ(t->columns[imposed][k], 0.0) << "row " << k;
+    }
+  ASSERT_GT(last, 2u) << "the shear's steady state is not already relaxed";
+  auto settled = [&](std::size_t k) {
+    return std::abs(t->columns[tau][k] / target - 1) <= 1e-3 * (1 + 1e-9) &&
+           std::abs(t->columns[v][k]) <= v_max * (1 + 1e-9);
+  };
+  EXPECT_TRUE(settled(last)) << "tau/target - 1 = " << t->columns[tau][last] / target - 1
+                             << ", v = " << t->columns[v][last];
+  for (std::size_t k = 1; k < last; ++k)
+    EXPECT_FALSE(settled(k)) << "row " << k << " settled before the relaxation ended";
+  EXPECT_EQ(info.results.at("relaxation_steps"), t->columns[step][last] - t->columns[step][0]);
 }

@@ -38,14 +38,16 @@ std::vector<std::vector<std::string>> csv_without_wall_times(const std::filesyst
 /// Runs `stage` once straight through and once interrupted before step `at` and
 /// resumed; the two final checkpoints and CSVs must agree to the bit.
 void expect_resume_exact(const std::string& stage, const std::string& in, const std::string& extra,
-                         int at) {
+                         int at, const std::string& loop = "") {
   const auto dir = scratch_dir("resume-" + stage);
   const std::string base = "--config " + kConfig + " --quiet --in " + in + " " + extra;
   const auto whole = (dir / "whole.h5").string(), parts = (dir / "parts.h5").string();
   ASSERT_EQ(run_program(stage, base + " --out " + whole, dir).exit_code, 0);
   setenv("GOUGE_TEST_INTERRUPT_STEP", std::to_string(at).c_str(), 1);
+  setenv("GOUGE_TEST_INTERRUPT_LOOP", loop.c_str(), 1);
   const RunResult first = run_program(stage, base + " --out " + parts, dir);
   unsetenv("GOUGE_TEST_INTERRUPT_STEP");
+  unsetenv("GOUGE_TEST_INTERRUPT_LOOP");
   ASSERT_EQ(first.exit_code, 130) << first.output;
   EXPECT_NE(first.output.find("--resume"), std::string::npos) << first.output;
   ASSERT_TRUE(std::filesystem::exists(dir / "parts-resume.h5"));
@@ -73,11 +75,22 @@ TEST(Resume, ShearIsBitIdentical) {
 }
 
 // Across a pressure step (every 1000 steps here) and a remesh of the pore network
-// (remesh_interval 1000): interrupted at 1500, the resumed run crosses the step and
-// remesh at 2000 with the restored fluid state and servo integral.
+// (remesh_interval 1000): interrupted at step 1500 of the pressure phase (after the
+// relaxation), the resumed run crosses the step and remesh at 2000 with the restored
+// fluid state and servo integral.
 TEST(Resume, InjectIsBitIdenticalAcrossPressureStepAndRemesh) {
   expect_resume_exact("inject", stage_chain("shear", "resume-chain").shear,
                       "--set inject.max_steps=2600 --set inject.steps_per_pressure_step=1000 "
                       "--set inject.pressure_step=2e5 --set fluid.remesh_interval=1000",
-                      1500);
+                      1500, "inject");
+}
+
+// Interrupted within the relaxation before the pressure steps (about 12,000 steps on this
+// scene), the resumed run ends it at the same step (its interval sums and the servos'
+// integrals are in the checkpoint) and goes on into the pressure phase.
+TEST(Resume, InjectIsBitIdenticalAcrossTheRelaxation) {
+  expect_resume_exact("inject", stage_chain("shear", "resume-chain").shear,
+                      "--set inject.max_steps=400 --set inject.steps_per_pressure_step=200 "
+                      "--set inject.pressure_step=2e5",
+                      777, "inject-relaxation");
 }

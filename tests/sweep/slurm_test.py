@@ -8,8 +8,8 @@ resumed by the next `run` and equals an uninterrupted run bit for bit. If a daem
 start, the test fails with its log."""
 import json
 import os
+import resource
 import subprocess
-import time
 import unittest
 
 from slurm_cluster import SlurmCluster
@@ -95,9 +95,11 @@ class SlurmEngine(unittest.TestCase):
     def test_3_a_shear_killed_at_its_time_limit_resumes_identically(self):
         # A slow shear of seed 1 (its generate and compact are the local run's, shared),
         # long enough to outlast a 1-minute limit: Slurm checks limits every 30 s, so the
-        # SIGTERM comes 60-90 s in; the steps are set for about 200 s at the speed measured
-        # here just before (the probe shares the machine with other tests, the run may not:
-        # at 120 s a run twice as fast as its probe finished before the limit).
+        # SIGTERM comes 60-90 s in. The steps are set for 180 s of CPU at the rate of a probe
+        # run just before, measured in CPU time: wall-clock rates moved 2.5x with what else
+        # the machine ran (a probe slowed by a parallel test let the run finish before the
+        # limit), while a one-thread run's CPU time is its wall time at best, so the run
+        # takes at least about 180 s whatever else runs beside it, and is cut at least once.
         if not os.path.isdir(self.local):
             self.test_1_the_same_table_as_the_local_engine()
         def seed_1(d):
@@ -112,9 +114,12 @@ class SlurmEngine(unittest.TestCase):
                 os.path.join(self.local, compact, "compact.h5"), "--out", probe, "--threads",
                 "1", "--quiet", "--set", "shear.velocity=0.005", "--set",
                 "shear.min_strain=0.6", "--set", "shear.max_steps=40000"]
-        t0 = time.time()
+        def cpu_of_children():
+            usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+            return usage.ru_utime + usage.ru_stime
+        cpu0 = cpu_of_children()
         subprocess.run(argv, env=ENV, capture_output=True, check=True)
-        steps = int(40000 / (time.time() - t0) * 200)
+        steps = int(40000 / (cpu_of_children() - cpu0) * 180)
         text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
             '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
             'stages = ["generate", "compact", "shear", "inject"]',
@@ -139,13 +144,19 @@ class SlurmEngine(unittest.TestCase):
         inst = os.path.join(self.slurm, shear["instance"])
         self.assertTrue(os.path.exists(os.path.join(inst, "shear-resume.h5")))
         self.assertFalse(os.path.exists(os.path.join(inst, "shear.h5")))
-        code, stdout, stderr = self.sweep("run", spec, "--out", self.slurm, "--engine", "slurm",
-                                          "--wait")
+        # Resubmitted as a user would, until it is done: each attempt runs 60-90 s before its
+        # limit, so the run's 180 s take two or three more (at most five are allowed).
+        for attempt in range(5):
+            code, stdout, stderr = self.sweep("run", spec, "--out", self.slurm, "--engine",
+                                              "slurm", "--wait")
+            if code != 130:
+                break
         self.assertEqual(code, 0, stdout + stderr)
         self.assertEqual({r["state"] for r in self.states(spec, self.slurm)}, {"done"})
         with open(os.path.join(inst, "status.json")) as f:
             st = json.load(f)
-        self.assertEqual((st["attempts"], st["resumed"]), (2, True))
+        self.assertEqual(st["resumed"], True)
+        self.assertEqual(st["attempts"], attempt + 2)
         with open(os.path.join(inst, "log")) as f:
             self.assertIn("--resume", f.read())
         ref_out = reference.communicate()[0]
