@@ -110,6 +110,7 @@ $(RUN)/post/.done: $(RUN)/inject.h5 $(call STAMP,post) $(BIN)/gouge-post $(FIG_S
 	else echo "post: no creep or rupture snapshot beside $(RUN)/inject.h5: no slice figures"; fi
 	$(PYTHON) $(FIG)/injection_series.py $(RUN)/inject.csv --out $(RUN)/post/injection-series.png \
 	  --snapshots $$(ls $(RUN)/inject-start.h5 $(RUN)/inject-creep-*kPa.h5 $(RUN)/inject-rupture.h5 2>/dev/null)
+	$(PYTHON) $(FIG)/injection_start.py $(RUN)/inject.csv --out $(RUN)/post/injection-start.png
 	$(PYTHON) $(FIG)/shear_series.py $(RUN)/shear.csv --out $(RUN)/post/shear-series.png
 	@touch $@
 

@@ -197,6 +197,9 @@ void read_inject(TableReader r, InjectParams& p) {
       r.numbers("snapshot_pressures", p.snapshot_pressures, Range::non_negative());
   p.checkpoint_every = r.integer("checkpoint_every", p.checkpoint_every, 0);
   p.max_steps = r.integer("max_steps", p.max_steps, 0);
+  p.fluid_model = r.string("fluid_model", p.fluid_model);
+  if (p.fluid_model != "pfv" && p.fluid_model != "drained")
+    r.fail("fluid_model", "must be \"pfv\" or \"drained\", not \"" + p.fluid_model + "\"");
   p.relax_max_steps = r.integer("relax_max_steps", p.relax_max_steps, 0);
   p.relax_damping = r.number("relax_damping", p.relax_damping, {0, 1, false, true});
   p.relax_tolerance = r.number("relax_tolerance", p.relax_tolerance, {0, 1, true, true});

@@ -130,6 +130,9 @@ struct InjectParams { // [inject], gouge-inject
   std::vector<double> snapshot_pressures{5e5}; ///< Pa, creep snapshots (end of these levels)
   std::int64_t checkpoint_every = 0;
   std::int64_t max_steps = 0; ///< steps of the pressure phase (after the relaxation); 0 = none
+  /// "pfv": the pore fluid (DEM-PFV); "drained": its drained limit, no fluid and the
+  /// normal servo holding σ_n − P on the contacts ("pfv" is then left out of effects).
+  std::string fluid_model = "pfv";
   // The relaxation before the first pressure level (dem/shear_relaxation.hpp): dry (no
   // pfv), damped, the shear servo capped at relax_max_velocity, until the interval means
   // of tau and of the plate velocity settle.

@@ -19,12 +19,11 @@ double saved_integral_velocity(const Scene& scene, const char* group) {
 } // namespace
 
 NormalStressServo::NormalStressServo(NormalStressServoParams p, const Scene& scene)
-    : params_(p),
+    : params_(p), error_scale_(p.target_stress),
       integral_velocity_(p.integral_time > 0 ? saved_integral_velocity(scene, "plate_servo") : 0) {}
 
 void NormalStressServo::before_integration(Scene& scene) {
-  const double error =
-      (top_plate_normal_stress(scene) - params_.target_stress) / params_.target_stress;
+  const double error = (top_plate_normal_stress(scene) - params_.target_stress) / error_scale_;
   const double cap = params_.max_velocity;
   // No integration while the output is at its cap (a compaction's approach, a rupture):
   // an integral wound up there would drive the plate on long after the stress is reached.

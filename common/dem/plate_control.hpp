@@ -49,9 +49,13 @@ public:
   void before_integration(Scene& scene) override;
   void save_state(Scene& scene) const override;
   const NormalStressServoParams& params() const { return params_; }
+  /// A new σ₀ (the drained injection holds σ_n − P on the contacts); the error keeps the
+  /// constructor's σ₀ as its scale, so the servo's gain does not grow as σ₀ falls.
+  void set_target(double pascal) { params_.target_stress = pascal; }
 
 private:
   NormalStressServoParams params_;
+  double error_scale_;           ///< Pa, the initial σ₀
   double integral_velocity_ = 0; ///< m/s, v_I
 };
 

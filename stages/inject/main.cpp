@@ -16,6 +16,7 @@
 #include "dem/analysis_slip_onset.hpp"
 #include "dem/contact_effect.hpp"
 #include "dem/observables.hpp"
+#include "dem/plate_control.hpp"
 #include "dem/plate_stress_mean.hpp"
 #include "dem/shear_relaxation.hpp"
 #include "dem/time_step.hpp"
@@ -24,6 +25,7 @@
 #include "io/stage_io.hpp"
 #include "pfv/pfv_effect.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -61,12 +63,18 @@ struct InjectState {
   double& pressure_start_time() { return v[13]; }
 };
 
+std::vector<std::string> without(const std::vector<std::string>& names,
+                                 std::initializer_list<std::string_view> left_out) {
+  std::vector<std::string> kept;
+  for (const auto& n : names)
+    if (std::find(left_out.begin(), left_out.end(), n) == left_out.end()) kept.push_back(n);
+  return kept;
+}
+
 /// The relaxation's effects: the stage's without the fluid (no pressure yet, and the
 /// group's protocol relaxes dry), with Cundall damping at relax_damping.
 std::vector<std::string> relaxation_effects(const InjectParams& ip) {
-  std::vector<std::string> names;
-  for (const auto& n : ip.effects)
-    if (n != "pfv" && n != "damping") names.push_back(n);
+  std::vector<std::string> names = without(ip.effects, {"pfv", "damping"});
   if (ip.relax_damping > 0) names.push_back("damping");
   return names;
 }
@@ -165,6 +173,10 @@ int main(int argc, char** argv) {
     std::int64_t start = static_cast<std::int64_t>(st.start_step());
     std::optional<Simulation> sim;
     pfv::PfvEffect* fluid = nullptr;
+    // The drained limit: no fluid; the pore pressure is the imposed one everywhere, so the
+    // contacts carry sigma_n - P (a uniform pressure puts no net force on a grain).
+    const bool drained = ip.fluid_model == "drained";
+    NormalStressServo* normal_servo = nullptr;
     const double tan_phi = std::tan(cfg.material.friction_angle_rad);
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
@@ -227,26 +239,35 @@ int main(int argc, char** argv) {
           f += pf[p].y();
       return f / s.cell.area();
     };
+    // The pore pressures: the fluid's, the imposed one (drained), none (relaxing).
+    auto pore_pressures = [&](const Scene& s) {
+      pfv::PressureStats ps{};
+      if (fluid) return fluid->pressure_stats();
+      if (drained && st.relaxed() != 0) ps.mean = ps.max = ps.min = applied(s);
+      return ps;
+    };
     PlateStressMean plate_means(scene);
     double last_velocity = 0;
     auto row = [&](const Scene& s) {
       const Observables ob = measure(s, tan_phi, band);
       const auto [sigma, tau] = plate_means.take(s);
-      const double effective = sigma - fluid_normal_stress(s);
+      // Drained: the plate's force is the contacts' alone, sigma_n - P.
+      const double effective = drained ? sigma : sigma - fluid_normal_stress(s);
+      const double total = drained ? sigma + applied(s) : sigma;
       const double slip = s.plates[kTop].position.x() - st.start_slip();
       const double dt_row = s.clock.time - st.row_time();
       last_velocity = dt_row > 0 ? (s.plates[kTop].position.x() - st.row_slip()) / dt_row
                                  : s.plates[kTop].velocity.x();
       st.row_slip() = s.plates[kTop].position.x();
       st.row_time() = s.clock.time;
-      const auto ps = fluid ? fluid->pressure_stats() : pfv::PressureStats{};
+      const auto ps = pore_pressures(s);
       return std::vector<double>{double(s.clock.step),
                                  s.clock.time,
                                  applied(s),
                                  ps.mean,
                                  ps.max,
                                  ps.min,
-                                 sigma,
+                                 total,
                                  effective,
                                  tau,
                                  effective > 0 ? tau / effective : 0,
@@ -311,11 +332,22 @@ int main(int argc, char** argv) {
       begin_pressure_phase();
     }
     start = static_cast<std::int64_t>(st.start_step());
-    sim.emplace(scene, build_effects(ip.effects, stage_context(cfg, scene, "inject", tau_ss),
-                                     "[inject] effects"));
+    sim.emplace(scene,
+                build_effects(drained ? without(ip.effects, {"pfv"}) : ip.effects,
+                              stage_context(cfg, scene, "inject", tau_ss), "[inject] effects"));
     fluid = sim->find<pfv::PfvEffect>();
-    fluid->set_plate_pressure(kBottom, imposed(scene));
-    fluid->set_no_flux(kTop);
+    normal_servo = sim->find<NormalStressServo>();
+    if (drained && !normal_servo)
+      throw UserError(cfg.file + ": [inject] fluid_model = \"drained\" holds sigma_n - P with the "
+                                 "normal servo: effects must list \"plate_servo\"");
+    // The pressure the next step imposes: on the bottom plate's cells, or (drained) as the
+    // normal servo's target sigma_n - P.
+    auto impose = [&](const Scene& s) {
+      if (fluid) fluid->set_plate_pressure(kBottom, imposed(s));
+      if (drained) normal_servo->set_target(cfg.compact.normal_stress - imposed(s));
+    };
+    impose(scene);
+    if (fluid) fluid->set_no_flux(kTop);
     if (st.started() == 0) {
       discard_pending_snapshots(o.out);
       snapshot("start");
@@ -340,7 +372,7 @@ int main(int argc, char** argv) {
         while (next_snapshot < snap_p.size() && snap_p[next_snapshot] <= level_pressure(k - 1))
           ++next_snapshot;
       }
-      fluid->set_plate_pressure(kBottom, imposed(s));
+      impose(s);
     };
     auto done = [&](const Scene& s) {
       const double p = applied(s);
@@ -363,7 +395,7 @@ int main(int argc, char** argv) {
       return imposed(s) > ip.max_pressure; // the next level would pass it
     };
     auto status = [&](const Scene& s) {
-      const auto ps = fluid->pressure_stats();
+      const auto ps = pore_pressures(s);
       char b[200];
       std::snprintf(b, sizeof b, "P=%.4g Pa  mean p=%.4g Pa  slip=%.3g m  v=%.3g m/s", applied(s),
                     ps.mean, s.plates[kTop].position.x() - st.start_slip(),
@@ -399,6 +431,15 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gouge-inject: warning: no rupture before %s (imposed P = %.4g Pa)\n",
                    outcome == StageOutcome::MaxSteps ? "max_steps" : "max_pressure",
                    applied(scene));
+    if (!o.quiet && !fluid)
+      std::fprintf(stderr,
+                   "[inject] %s after %lld steps (drained): critical pressure %.4g Pa, slip "
+                   "%.3g m; %.1f us/step -> %s\n",
+                   st.fired() != 0 ? "rupture" : "stopped", static_cast<long long>(steps),
+                   st.fired() != 0 ? st.critical_pressure() : NAN,
+                   scene.plates[kTop].position.x() - st.start_slip(),
+                   steps ? 1e6 * wall / steps : 0.0, o.out.c_str());
+    if (!fluid) return;
     const auto& ft = fluid->timings();
     if (!o.quiet)
       std::fprintf(

@@ -141,6 +141,16 @@ TEST(Config, InjectRelaxationKeys) {
   }
 }
 
+TEST(Config, InjectFluidModelIsPfvOrDrained) {
+  EXPECT_EQ(parse_scene_config(kGood, "scene.toml", {}).inject.fluid_model, "pfv");
+  EXPECT_EQ(
+      parse_scene_config(kGood, "scene.toml", {"inject.fluid_model=drained"}).inject.fluid_model,
+      "drained");
+  EXPECT_EQ(error_of(kGood, {"inject.fluid_model=undrained"}),
+            "scene.toml: [inject] fluid_model: must be \"pfv\" or \"drained\", not "
+            "\"undrained\"");
+}
+
 // Effects lists are checked when the config is read (gouge-config and gouge-generate refuse a
 // bad one, not the stage that builds them hours later): known names, each once, and the
 // effects without which the stage idles to max_steps.

@@ -43,9 +43,9 @@ TEST(Makefile, RerunsOnlyTheStagesWhoseInputsChanged) {
                 dir / "scene.toml");
   const Made all = make("", dir);
   ASSERT_EQ(all.exit_code, 0) << all.output;
-  for (const char* f :
-       {"generate.h5", "compact.h5", "shear.h5", "inject.h5", "inject.csv", "inject-start.h5",
-        "post/particles.pvd", "post/injection-series.png", "post/shear-series.png"})
+  for (const char* f : {"generate.h5", "compact.h5", "shear.h5", "inject.h5", "inject.csv",
+                        "inject-start.h5", "post/particles.pvd", "post/injection-series.png",
+                        "post/injection-start.png", "post/shear-series.png"})
     EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
 
   // Nothing changed: nothing to run.

@@ -104,6 +104,9 @@ TEST(FigureScripts, ValidPngsFromATinyPipelineAndOneLineErrors) {
                      " --snapshots " + t.start + " " + t.creep,
                  t.chain.dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_script("injection_start.py",
+                 t.inject_csv + " --out " + (out / "injection-start.png").string(), t.chain.dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   r = run_script("shear_series.py", t.shear_csv + " --out " + (out / "shear-series.png").string(),
                  t.chain.dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -114,8 +117,9 @@ TEST(FigureScripts, ValidPngsFromATinyPipelineAndOneLineErrors) {
          "step_factor,0.5,0,4.1,200,friction_error,0.02\n";
   r = run_script("study.py", (out / "study.csv").string(), t.chain.dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* name : {"step_factor.png", "slice-rotation.png", "slice-forces.png",
-                           "slice-sliding.png", "injection-series.png", "shear-series.png"}) {
+  for (const char* name :
+       {"step_factor.png", "slice-rotation.png", "slice-forces.png", "slice-sliding.png",
+        "injection-series.png", "injection-start.png", "shear-series.png"}) {
     const auto [w, h] = png_size(out / name);
     EXPECT_GE(w, 600u) << name;
     EXPECT_GE(h, 400u) << name;
@@ -123,7 +127,8 @@ TEST(FigureScripts, ValidPngsFromATinyPipelineAndOneLineErrors) {
     EXPECT_LT(h, 8000u) << name;
     EXPECT_GT(fs::file_size(out / name), 20000u) << name;
   }
-  for (const char* script : {"slices.py", "injection_series.py", "shear_series.py", "study.py"}) {
+  for (const char* script : {"slices.py", "injection_series.py", "injection_start.py",
+                             "shear_series.py", "study.py", "critical_pressure.py"}) {
     r = run_script(script, "--help", t.chain.dir);
     EXPECT_EQ(r.exit_code, 0) << script << r.err;
     EXPECT_NE(r.out.find("usage:"), std::string::npos) << script << r.out;
@@ -151,6 +156,12 @@ TEST(FigureScripts, ValidPngsFromATinyPipelineAndOneLineErrors) {
        t.chain.compact, "'stage' is 'compact'"},
       {"shear_series.py", missing + " --out " + (bad_out / "s.png").string(), missing,
        "no such file"},
+      // injection_start.py needs the checkpoint beside the CSV for tau_target.
+      {"injection_start.py", t.shear_csv + " --out " + (bad_out / "s.png").string(), t.shear_csv,
+       "no column 'imposed_pressure'"},
+      // A folder that is not a sweep's output.
+      {"critical_pressure.py", t.chain.dir.string() + " --out " + (bad_out / "p.png").string(),
+       t.chain.dir.string(), "no inject-* instance folders"},
   };
   for (const Case& c : cases) {
     const ScriptRun bad = run_script(c.script, c.args, t.chain.dir);

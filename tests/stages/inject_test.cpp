@@ -121,3 +121,48 @@ TEST(Inject, RelaxationEndsWhenTauAndThePlateSettle) {
     EXPECT_FALSE(settled(k)) << "row " << k << " settled before the relaxation ended";
   EXPECT_EQ(info.results.at("relaxation_steps"), t->columns[step][last] - t->columns[step][0]);
 }
+
+// The drained limit ([inject] fluid_model = "drained"): no fluid; the pore pressure is the
+// imposed one everywhere, so the contacts carry sigma_n - P (Terzaghi) and the normal servo
+// holds that on the top plate. Rows report P as the pore pressure, the contacts' stress as
+// the effective one and their sum as the total. A pressure step unloads the contacts by
+// the whole step at once (5e5 Pa here, 10% of sigma_n), which the PI servo (gain 10, as
+// the tiny pipeline's) takes about 200 steps to follow, overshooting by about 1%; past each
+// level's first 300 steps the row-mean effective stress is within 1.5% of sigma_n of
+// sigma_n - P. No fluid state is written.
+TEST(Inject, DrainedLimitHoldsSigmaNMinusPOnTheContacts) {
+  const StageChain c = stage_chain("shear", "inject-drained");
+  const std::string out = (c.dir / "inject.h5").string();
+  const RunResult r =
+      run_program("inject",
+                  "--config " + kConfig + " --quiet --in " + c.shear + " --out " + out +
+                      " --set inject.fluid_model=drained --set inject.max_steps=3000"
+                      " --set output.csv_interval=100 --set inject.steps_per_pressure_step=1000"
+                      " --set inject.pressure_step=5e5 --set plate_servo.gain=10",
+                  c.dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  CheckpointInfo info;
+  const Scene scene = read_checkpoint(out, &info, {});
+  EXPECT_EQ(scene.state.count("fluid"), 0u) << "the drained run has no fluid";
+  const auto t = read_series_csv((c.dir / "inject.csv").string());
+  ASSERT_TRUE(t.has_value());
+  const int step = t->find("step"), relaxing = t->find("relaxing"),
+            imposed = t->find("imposed_pressure"), mean = t->find("mean_pore_pressure"),
+            total = t->find("normal_stress"), effective = t->find("effective_normal_stress");
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < t->rows(); ++k)
+    if (t->columns[relaxing][k] != 0) first = k;
+  const double sigma_n = 5e6;
+  int checked = 0;
+  for (std::size_t k = first + 1; k < t->rows(); ++k) {
+    const auto n = static_cast<std::int64_t>(t->columns[step][k] - t->columns[step][first]);
+    const double p = t->columns[imposed][k];
+    EXPECT_EQ(t->columns[mean][k], p) << "row " << k;
+    EXPECT_NEAR(t->columns[total][k], t->columns[effective][k] + p, 1e-6 * sigma_n) << "row " << k;
+    if ((n - 1) % 1000 < 300) continue; // the servo settling into a new level
+    EXPECT_NEAR(t->columns[effective][k], sigma_n - p, 0.015 * sigma_n) << "row " << k;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+  EXPECT_EQ(t->columns[imposed].back(), 1e6) << "three levels: 0, 0.5 and 1 MPa";
+}

@@ -1,19 +1,22 @@
 #!/usr/bin/python3
 """The local engine on the tiny study (configs/sweep-test.toml: 2 seeds x 2 ratios): every
 instance done, one row per point, the checkpoints bit-identical to running the stages by
-hand with the same --set flags (the stages are deterministic, DESIGN.md §3, so any
+hand with the same --set flags (the stages are deterministic, docs/design.md, so any
 difference is the sweep's doing), no two jobs on one core, only the injections rerun after
-an [inject] edit, and a failing instance stops only its dependents."""
+an [inject] edit, a failing instance stops only its dependents, and a SIGTERM to
+gouge-sweep stops its jobs resumably with none left running."""
 import csv
 import json
 import os
+import signal
 import subprocess
+import time
 import tomllib
 import unittest
 
 import h5py
 
-from sweep_support import BASE, BIN, ENV, FAILING_STATES, compare, failing_spec_text, \
+from sweep_support import BASE, BIN, ENV, FAILING_STATES, SWEEP, compare, failing_spec_text, \
     read_table, state_counts, sweep, temp_dir, test_spec_text, write
 
 # The attributes that name the config a run read (base + --set by hand, the instance's
@@ -163,6 +166,53 @@ class LocalEngine(unittest.TestCase):
         code, stdout, stderr = sweep("plan", spec, "--out", out, "--json")
         runs = {s: v["run"] for s, v in json.loads(stdout)["stages"].items()}
         self.assertEqual(runs, {"generate": 0, "compact": 0, "shear": 1, "inject": 2})
+
+    def test_6_sigterm_stops_every_job_resumably(self):
+        # A shear slow enough to be running when the signal comes (0.005 m/s to strain 0.6:
+        # minutes); its generate and compact take a few seconds.
+        text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
+            '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
+            'stages = ["generate", "compact", "shear", "inject"]',
+            'stages = ["generate", "compact", "shear"]').replace(
+            'collect = ["critical_pressure", "mu_ss", "porosity_ss", "tau_ss", "slip"]',
+            'collect = ["mu_ss"]').replace(
+            '"shear.velocity" = 0.2', '"shear.velocity" = 0.005').replace(
+            '"shear.min_strain" = 0.1', '"shear.min_strain" = 0.6')
+        spec = write(os.path.join(self.tmp, "signalled.toml"), text)
+        out = os.path.join(self.tmp, "signalled")
+        run = subprocess.Popen([SWEEP, "run", spec, "--out", out], env=ENV,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+        def shear_state():
+            code, stdout, _ = sweep("status", spec, "--out", out, "--json")
+            rows = json.loads(stdout) if code == 0 else []
+            return next((r["state"] for r in rows if r["stage"] == "shear"), None)
+
+        deadline = time.time() + 120
+        while shear_state() != "running" and time.time() < deadline and run.poll() is None:
+            time.sleep(0.5)
+        self.assertEqual(shear_state(), "running")
+        time.sleep(1.0)  # into its step loop
+        run.send_signal(signal.SIGTERM)
+        output = run.communicate(timeout=120)[0]
+        self.assertEqual(run.returncode, 130, output)
+        # Nothing the sweep started is left: no process has the study's folder in its
+        # command line or working directory.
+        time.sleep(0.5)
+        left = []
+        for pid in filter(str.isdigit, os.listdir("/proc")):
+            try:
+                with open(f"/proc/{pid}/cmdline", "rb") as f:
+                    cmd = f.read().replace(b"\0", b" ").decode(errors="replace")
+                cwd = os.readlink(f"/proc/{pid}/cwd")
+            except OSError:
+                continue
+            if out in cmd or cwd.startswith(out):
+                left.append(cmd)
+        self.assertEqual(left, [])
+        self.assertEqual(shear_state(), "interrupted")
+        shears = [d for d in os.listdir(out) if d.startswith("shear-")]
+        self.assertTrue(os.path.exists(os.path.join(out, shears[0], "shear-resume.h5")))
 
 
 if __name__ == "__main__":

@@ -2,9 +2,15 @@
 upstream instance, run with `make -k -j J`, J = cores / cpus_per_task job slots. Each job
 takes a free slot (a lock file) and runs pinned to that slot's cores, so jobs x threads
 never exceed the cores and no two jobs share one. make -k runs every branch it can: a
-failed instance stops only its dependents."""
+failed instance stops only its dependents.
+
+make runs in a process group of its own, and a SIGINT, SIGTERM or SIGHUP to gouge-sweep
+is passed on to that whole group: each stage program writes its resumable checkpoint and
+exits 130, and no job outlives the sweep (a `kill` of gouge-sweep alone once left make
+starting job after job)."""
 import os
 import shlex
+import signal
 import subprocess
 import sys
 
@@ -51,5 +57,19 @@ def run(out, levels, todo, launcher, engine):
           f"{engine.cpus_per_task} threads on {cores()} cores", flush=True)
     # Not a sub-make of a calling make (make -C pipeline sweep): its own -j, no jobserver.
     env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL")}
-    return subprocess.run(["make", "--no-print-directory", "-k", "-j", str(slots), "-f", makefile,
-                           "all"], env=env).returncode
+    proc = subprocess.Popen(["make", "--no-print-directory", "-k", "-j", str(slots), "-f",
+                             makefile, "all"], env=env, start_new_session=True)
+
+    def forward(signum, _frame):
+        try:
+            os.killpg(proc.pid, signum)
+        except ProcessLookupError:
+            pass
+
+    caught = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+    before = {s: signal.signal(s, forward) for s in caught}
+    try:
+        return proc.wait()
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, handler)
