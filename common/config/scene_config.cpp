@@ -152,6 +152,7 @@ void read_fluid(TableReader r, FluidParams& p) {
   p.remesh_interval = r.integer("remesh_interval", p.remesh_interval, 1);
   p.remesh_strain_tolerance =
       r.number("remesh_strain_tolerance", p.remesh_strain_tolerance, Range::positive());
+  p.remesh_lag = r.integer("remesh_lag", p.remesh_lag, 0);
   p.solve_interval = r.integer("solve_interval", p.solve_interval, 1);
   p.min_fluid_fraction = r.number("min_fluid_fraction", p.min_fluid_fraction, {0, 1, true, true});
   p.viscous_shear = r.boolean("viscous_shear", p.viscous_shear);

@@ -94,7 +94,11 @@ struct FluidParams {                   // [fluid], the pfv effect
   double air_bulk_modulus = 1.0e5;     ///< Pa, K_a
   std::int64_t remesh_interval = 1000; ///< steps between pore-mesh rebuilds
   double remesh_strain_tolerance =
-      0.05;                         ///< remesh early when a cell's volume changed by this fraction
+      0.05; ///< remesh early when a cell's volume changed by this fraction
+  /// Steps from a remesh trigger (the snapshot of the packing the new mesh is built from)
+  /// to the switch to the new mesh; 0: build and switch at the trigger. Above 0 the mesh
+  /// and its factor are built on a second thread meanwhile (docs/design.md §2.4).
+  std::int64_t remesh_lag = 0;
   std::int64_t solve_interval = 1;  ///< DEM steps per fluid step
   double min_fluid_fraction = 0.01; ///< floor of V_f / V_tet
   bool viscous_shear = false;       ///< add the viscous shear force (SI eq. 9, third term)

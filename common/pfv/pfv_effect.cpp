@@ -10,11 +10,15 @@
 #include "pfv/pore_network_builder.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
+#include <omp.h>
 #include <string>
+#include <thread>
 #include <unordered_map>
 
 namespace gouge::pfv {
@@ -150,7 +154,147 @@ constexpr std::int64_t kOrderingRefresh = 10;
 /// Fluid steps in a row at which a failed remesh is put off before it is an error.
 constexpr std::int64_t kMaxRemeshRetries = 100;
 
+/// True when a particle moved more than a quarter period from its place in `ref`: positions
+/// are continued from the reference by the shortest periodic displacement, which is only
+/// right below half a period.
+bool beyond_continuation(const MeshFrame& now, const MeshFrame& ref, const Scene& scene) {
+  const double limit = 0.25 * std::min(scene.cell.size.x(), scene.cell.size.z());
+  const auto np = static_cast<std::int64_t>(now.position.size());
+  bool beyond = false;
+#pragma omp parallel for schedule(static) if (np >= min_parallel_items()) reduction(|| : beyond)
+  for (std::int64_t p = 0; p < np; ++p)
+    if ((now.position[p] - ref.position[p]).norm() > limit) beyond = true;
+  return beyond;
+}
+
+/// Per cell of `next`, the cell of `old` with the same periodic key (the first), or -1.
+std::vector<std::int64_t> matching_cells(const PoreNetwork& old, const PoreNetwork& next) {
+  std::unordered_map<CellKey, std::int64_t, CellKeyHash> index;
+  index.reserve(old.cell_count());
+  for (std::size_t c = 0; c < old.cell_count(); ++c)
+    index.emplace(periodic_cell_key(old.topology.cells[c]), static_cast<std::int64_t>(c));
+  std::vector<std::int64_t> kept(next.cell_count(), -1);
+  for (std::size_t c = 0; c < kept.size(); ++c) {
+    const auto it = index.find(periodic_cell_key(next.topology.cells[c]));
+    if (it != index.end()) kept[c] = it->second;
+  }
+  return kept;
+}
+
+struct CarriedOrder {
+  std::vector<double> order;
+  std::int64_t age = 0;
+};
+
+/// The elimination order for `next`: `order` (of `old`, `age` remeshes after its METIS
+/// ordering) carried over, or none (METIS orders) every kOrderingRefresh remeshes.
+CarriedOrder carried_order(const PoreNetwork& old, const std::vector<double>& order,
+                           std::int64_t age, const PoreNetwork& next) {
+  if (order.size() == old.cell_count() && age + 1 < kOrderingRefresh)
+    return {carry_elimination_order(old, order, next), age + 1};
+  return {std::vector<double>(next.cell_count(), std::numeric_limits<double>::quiet_NaN()), 0};
+}
+
+struct FactorTimes {
+  double assembly = 0, analysis = 0, factorization = 0;
+  std::int64_t analyses = 0, metis_orderings = 0;
+};
+
+/// Assembles and factorizes the fluid step's system (storage V_f / (K_f dt)) on `net` with
+/// `order`; returns the factor's elimination order per cell (NaN where known).
+std::vector<double> factorize_system(PressureSolver& solver, const PoreNetwork& net,
+                                     double bulk_modulus, double dt,
+                                     const std::array<bool, 2>& dirichlet,
+                                     std::span<const double> order, FactorTimes& t) {
+  std::vector<double> storage(net.cell_count());
+  for (std::size_t c = 0; c < storage.size(); ++c)
+    storage[c] = net.fluid_volume[c] / (bulk_modulus * dt);
+  const std::int64_t analyses = solver.analyses(), metis = solver.metis_orderings();
+  solver.prepare(net, storage, dirichlet, -1, &t.assembly, &t.analysis, &t.factorization, order);
+  t.analyses += solver.analyses() - analyses;
+  t.metis_orderings += solver.metis_orderings() - metis;
+  std::vector<double> ranks = solver.elimination_order();
+  for (double& r : ranks)
+    if (r < 0) r = std::numeric_limits<double>::quiet_NaN();
+  return ranks;
+}
+
+void add_factor_times(PfvTimings& t, const FactorTimes& f) {
+  t.assembly += f.assembly;
+  t.analysis += f.analysis;
+  t.factorization += f.factorization;
+  t.remesh_seconds += f.assembly + f.analysis + f.factorization;
+  t.analyses += f.analyses;
+  t.metis_orderings += f.metis_orderings;
+}
+
+std::unique_ptr<PressureSolver> new_solver(const FluidParams& p, double metis_flops_per_unknown) {
+  auto solver = std::make_unique<PressureSolver>();
+  solver->set_precision({p.mixed_precision_solve, p.solve_tolerance});
+  solver->set_metis_flops_per_unknown(metis_flops_per_unknown);
+  return solver;
+}
+
 } // namespace
+
+/// Everything a lagged remesh needs, taken at its trigger (the snapshot; also its
+/// restart state), and what its build makes. The build reads the old mesh, which
+/// stays as it is until the switch.
+struct PfvEffect::RemeshJob {
+  std::int64_t snapshot_step = 0, switch_step = 0;
+  bool by_deformation = false;
+  MeshFrame frame; ///< the packing at the snapshot
+  std::vector<double> old_order;
+  std::int64_t old_ordering_age = 0;
+  double metis_flops_per_unknown = 0;
+  std::array<bool, 2> dirichlet{false, false};
+  double dt = 0;
+
+  PoreNetwork network;
+  NetworkBuildTimes times;
+  std::string failure; ///< the triangulation's NumericalError: retried as remesh() does
+  std::vector<std::int64_t> kept;
+  CarriedOrder order;
+  ShearEdges shear;
+  std::unique_ptr<PressureSolver> solver;
+  std::vector<double> factor_order;
+  FactorTimes factor_times;
+  std::exception_ptr error; ///< any other failure, rethrown at the switch
+
+  int team = 0; ///< the step loop's OpenMP threads before the build took one (0: no thread)
+  std::thread worker;
+  std::atomic<bool> done{false};
+
+  void build(const PoreNetwork& old, const FluidParams& params, double bulk_modulus) {
+    try {
+      try {
+        network = build_pore_network(frame, network_options(params), &times);
+      } catch (const NumericalError& e) {
+        failure = e.what();
+        return;
+      }
+      kept = matching_cells(old, network);
+      order = carried_order(old, old_order, old_ordering_age, network);
+      if (params.viscous_shear) shear = shear_edges(network);
+      solver = new_solver(params, metis_flops_per_unknown);
+      factor_order = factorize_system(*solver, network, bulk_modulus, dt, dirichlet, order.order,
+                                      factor_times);
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+
+  /// Joins the build's thread and gives the step loop its thread back; true if it had to wait.
+  bool join(double* waited) {
+    if (!worker.joinable()) return false;
+    const bool waits = !done.load();
+    const auto t0 = std::chrono::steady_clock::now();
+    worker.join();
+    if (waited) *waited += seconds_since(t0);
+    omp_set_num_threads(team);
+    return waits;
+  }
+};
 
 double fluid_bulk_modulus(const FluidParams& p) {
   if (p.saturation >= 1.0) return p.bulk_modulus;
@@ -168,10 +312,23 @@ std::string solve_precision_summary(const FluidParams& p, const PfvTimings& t) {
   return text;
 }
 
+std::string remesh_lag_summary(const FluidParams& p, const PfvTimings& t) {
+  if (p.remesh_lag == 0) return "";
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "remeshes switched %lld steps after their snapshot: %lld, %lld waited for their "
+                "build (%.3f s), %lld brought forward, %lld due again at their switch",
+                static_cast<long long>(p.remesh_lag), static_cast<long long>(t.lagged_remeshes),
+                static_cast<long long>(t.lag_waits), t.lag_wait_seconds,
+                static_cast<long long>(t.early_switches),
+                static_cast<long long>(t.back_to_back_remeshes));
+  return text;
+}
+
 PfvEffect::PfvEffect(const FluidParams& params, const Scene& scene)
     : params_(params), bulk_modulus_(fluid_bulk_modulus(params)) {
   if (scene.particles.size() < 4) throw UserError("pfv: the scene needs at least 4 particles");
-  solver_.set_precision({params_.mixed_precision_solve, params_.solve_tolerance});
+  solver_ = new_solver(params_, 0.0);
   if (scene.state.count("fluid")) {
     restore(scene);
   } else {
@@ -186,6 +343,10 @@ PfvEffect::PfvEffect(const FluidParams& params, const Scene& scene)
   if (params_.viscous_shear) shear_edges_ = shear_edges(network_);
   force_.assign(scene.particles.size(), Vec3::Zero());
   update_forces();
+}
+
+PfvEffect::~PfvEffect() {
+  if (job_) job_->join(nullptr);
 }
 
 void PfvEffect::set_plate_pressure(int plate, double pascal) {
@@ -243,28 +404,24 @@ MeshFrame PfvEffect::frame_of(const Scene& scene, const MeshFrame& reference) co
   return f;
 }
 
-void PfvEffect::carry_pressure(const PoreNetwork& old_net, const std::vector<double>& old_p) {
+void PfvEffect::carry_pressure(const PoreNetwork& old_net, const std::vector<std::int64_t>& kept) {
   // Cells that survive the remesh keep their pressure; a new cell takes the
   // mean, over its spheres, of the mean pressure of the old cells around each.
-  std::unordered_map<CellKey, double, CellKeyHash> kept;
-  kept.reserve(old_net.cell_count());
+  const std::vector<double> old_p = std::move(pressure_);
   const std::size_t np = old_net.frame.position.size();
   std::vector<double> sum(np, 0.0);
   std::vector<int> count(np, 0);
-  for (std::size_t c = 0; c < old_net.cell_count(); ++c) {
-    kept.emplace(periodic_cell_key(old_net.topology.cells[c]), old_p[c]);
+  for (std::size_t c = 0; c < old_net.cell_count(); ++c)
     for (const MeshVertex& v : old_net.topology.cells[c])
       if (!v.is_plate()) {
         sum[v.particle] += old_p[c];
         ++count[v.particle];
       }
-  }
   const std::size_t nc = network_.cell_count();
   pressure_.assign(nc, 0.0);
   for (std::size_t c = 0; c < nc; ++c) {
-    const auto it = kept.find(periodic_cell_key(network_.topology.cells[c]));
-    if (it != kept.end()) {
-      pressure_[c] = it->second;
+    if (kept[c] >= 0) {
+      pressure_[c] = old_p[kept[c]];
       continue;
     }
     double s = 0;
@@ -278,28 +435,16 @@ void PfvEffect::carry_pressure(const PoreNetwork& old_net, const std::vector<dou
   }
 }
 
-void PfvEffect::carry_order(const PoreNetwork& old_net) {
-  if (order_.size() == old_net.cell_count() && ++ordering_age_ < kOrderingRefresh) {
-    order_ = carry_elimination_order(old_net, order_, network_);
-  } else {
-    ordering_age_ = 0;
-    order_.assign(network_.cell_count(), std::numeric_limits<double>::quiet_NaN());
-  }
+void PfvEffect::count_failed_remesh(std::int64_t step, const std::string& what) {
+  ++timings_.remesh_retries;
+  if (++failed_remeshes_ > kMaxRemeshRetries)
+    throw NumericalError("step " + std::to_string(step) + ": " + what + " (the remesh failed at " +
+                         std::to_string(failed_remeshes_) + " fluid steps in a row)");
 }
 
-bool PfvEffect::remesh(const Scene& scene) {
-  NetworkBuildTimes times;
-  PoreNetwork built;
-  try {
-    built = build_pore_network(reference_frame(scene), network_options(params_), &times);
-  } catch (const NumericalError& e) {
-    ++timings_.remesh_retries;
-    if (++failed_remeshes_ > kMaxRemeshRetries)
-      throw NumericalError("step " + std::to_string(scene.clock.step) + ": " + e.what() +
-                           " (the remesh failed at " + std::to_string(failed_remeshes_) +
-                           " fluid steps in a row)");
-    return false;
-  }
+PoreNetwork PfvEffect::adopt_network(const Scene& scene, PoreNetwork built,
+                                     const NetworkBuildTimes& times,
+                                     const std::vector<std::int64_t>& kept) {
   failed_remeshes_ = 0;
   PoreNetwork old = std::move(network_);
   network_ = std::move(built);
@@ -308,9 +453,7 @@ bool PfvEffect::remesh(const Scene& scene) {
   timings_.remesh_seconds += times.triangulation + times.geometry;
   timings_.assembly = timings_.analysis = timings_.factorization = 0;
   ++timings_.remeshes;
-  carry_pressure(old, pressure_);
-  carry_order(old);
-  if (params_.viscous_shear) shear_edges_ = shear_edges(network_);
+  carry_pressure(old, kept);
   // The previous fluid step's positions, continued from the new reference, give
   // the new cells' volumes at that time: dV/dt stays a difference over one mesh.
   const MeshFrame& ref = network_.frame;
@@ -318,8 +461,84 @@ bool PfvEffect::remesh(const Scene& scene) {
     last_frame_.position[p] =
         ref.position[p] + scene.cell.shortest(last_frame_.position[p] - ref.position[p]);
   compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
+  return old;
+}
+
+bool PfvEffect::remesh(const Scene& scene) {
+  NetworkBuildTimes times;
+  PoreNetwork built;
+  try {
+    built = build_pore_network(reference_frame(scene), network_options(params_), &times);
+  } catch (const NumericalError& e) {
+    count_failed_remesh(scene.clock.step, e.what());
+    return false;
+  }
+  const std::vector<std::int64_t> kept = matching_cells(network_, built);
+  const PoreNetwork old = adopt_network(scene, std::move(built), times, kept);
+  CarriedOrder carried = carried_order(old, order_, ordering_age_, network_);
+  order_ = std::move(carried.order);
+  ordering_age_ = carried.age;
+  if (params_.viscous_shear) shear_edges_ = shear_edges(network_);
   system_dirty_ = true;
   remesh_step_ = scene.clock.step;
+  return true;
+}
+
+void PfvEffect::start_remesh(const Scene& scene, double dt, bool by_deformation) {
+  auto job = std::make_unique<RemeshJob>();
+  job->snapshot_step = scene.clock.step;
+  job->switch_step = scene.clock.step + params_.remesh_lag;
+  job->by_deformation = by_deformation;
+  job->frame = reference_frame(scene);
+  job->old_order = order_;
+  job->old_ordering_age = ordering_age_;
+  job->metis_flops_per_unknown = solver_->metis_flops_per_unknown();
+  job->dirichlet = boundary_.plate_dirichlet;
+  job->dt = dt;
+  job_ = std::move(job);
+  launch_remesh();
+}
+
+void PfvEffect::launch_remesh() {
+  RemeshJob& job = *job_;
+  const int team = omp_get_max_threads();
+  if (team < 2) { // one thread: build now, switch at the same step as two threads would
+    job.build(network_, params_, bulk_modulus_);
+    return;
+  }
+  job.team = team;
+  omp_set_num_threads(team - 1);
+  job.worker = std::thread([&job, this] {
+    omp_set_num_threads(1);
+    job.build(network_, params_, bulk_modulus_);
+    job.done = true;
+  });
+}
+
+bool PfvEffect::finish_remesh(const Scene& scene) {
+  const std::unique_ptr<RemeshJob> job = std::move(job_);
+  if (job->join(&timings_.lag_wait_seconds)) ++timings_.lag_waits;
+  const std::int64_t step = scene.clock.step;
+  if (job->error) try {
+      std::rethrow_exception(job->error);
+    } catch (const NumericalError& e) {
+      throw NumericalError("step " + std::to_string(step) + ": " + e.what());
+    }
+  if (!job->failure.empty()) {
+    count_failed_remesh(step, job->failure);
+    return false;
+  }
+  adopt_network(scene, std::move(job->network), job->times, job->kept);
+  order_ = std::move(job->factor_order);
+  ordering_age_ = job->order.age;
+  if (params_.viscous_shear) shear_edges_ = std::move(job->shear);
+  solver_ = std::move(job->solver);
+  add_factor_times(timings_, job->factor_times);
+  factored_dt_ = job->dt;
+  system_dirty_ = job->dirichlet != boundary_.plate_dirichlet; // changed since the snapshot
+  remesh_step_ = job->snapshot_step;
+  ++timings_.lagged_remeshes;
+  if (job->by_deformation) ++timings_.deformation_remeshes;
   return true;
 }
 
@@ -340,10 +559,20 @@ void PfvEffect::before_forces(Scene& scene) {
 
   auto t0 = std::chrono::steady_clock::now();
   MeshFrame now = frame_of(scene, network_.frame);
+  // A lagged remesh switches at its step, or earlier when the old mesh's continued
+  // positions near their limit; until then the triggers wait (the mesh is coming).
+  bool switched = false;
+  if (job_ && (step >= job_->switch_step || beyond_continuation(now, network_.frame, scene))) {
+    if (step < job_->switch_step) ++timings_.early_switches;
+    timings_.volume_update += seconds_since(t0);
+    switched = finish_remesh(scene);
+    t0 = std::chrono::steady_clock::now();
+    if (switched) now = frame_of(scene, network_.frame);
+  }
   compute_volumes(network_, now, params_.min_fluid_fraction, volume_now_, &region_now_);
   bool deformed = false;
   const auto nc = static_cast<std::int64_t>(network_.cell_count());
-  {
+  if (!job_) {
     double mean = 0;
     for (double v : network_.region_volume)
       mean += v;
@@ -357,20 +586,16 @@ void PfvEffect::before_forces(Scene& scene) {
         deformed = true;
     }
   }
-  {
-    // Positions are continued from the reference by the shortest periodic
-    // displacement, which is only right below half a period: remesh well before.
-    const double limit = 0.25 * std::min(scene.cell.size.x(), scene.cell.size.z());
-    const auto np = static_cast<std::int64_t>(now.position.size());
-#pragma omp parallel for schedule(static) if (np >= min_parallel_items()) reduction(|| : deformed)
-    for (std::int64_t p = 0; p < np; ++p)
-      if ((now.position[p] - network_.frame.position[p]).norm() > limit) deformed = true;
-  }
+  // Remesh well before the continued positions' limit.
+  if (!job_ && beyond_continuation(now, network_.frame, scene)) deformed = true;
   timings_.volume_update += seconds_since(t0);
 
-  if (deformed || step - remesh_step_ >= params_.remesh_interval) {
+  if (!job_ && (deformed || step - remesh_step_ >= params_.remesh_interval)) {
     const bool by_deformation = step - remesh_step_ < params_.remesh_interval;
-    if (remesh(scene)) {
+    if (params_.remesh_lag > 0) {
+      if (switched) ++timings_.back_to_back_remeshes;
+      start_remesh(scene, dt, by_deformation);
+    } else if (remesh(scene)) {
       if (by_deformation) ++timings_.deformation_remeshes;
       now = network_.frame;
       volume_now_ = network_.fluid_volume;
@@ -378,26 +603,14 @@ void PfvEffect::before_forces(Scene& scene) {
   }
 
   if (system_dirty_ || dt != factored_dt_) {
-    std::vector<double> storage(network_.cell_count());
-    for (std::size_t c = 0; c < storage.size(); ++c)
-      storage[c] = network_.fluid_volume[c] / (bulk_modulus_ * dt);
+    FactorTimes times;
     try {
-      double assembly = 0, analysis = 0, factorization = 0;
-      const std::int64_t analyses = solver_.analyses(), metis = solver_.metis_orderings();
-      solver_.prepare(network_, storage, boundary_.plate_dirichlet, -1, &assembly, &analysis,
-                      &factorization, order_);
-      timings_.assembly += assembly;
-      timings_.analysis += analysis;
-      timings_.factorization += factorization;
-      timings_.remesh_seconds += assembly + analysis + factorization;
-      timings_.analyses += solver_.analyses() - analyses;
-      timings_.metis_orderings += solver_.metis_orderings() - metis;
+      order_ = factorize_system(*solver_, network_, bulk_modulus_, dt, boundary_.plate_dirichlet,
+                                order_, times);
     } catch (const NumericalError& e) {
       throw NumericalError("step " + std::to_string(step) + ": " + e.what());
     }
-    order_ = solver_.elimination_order();
-    for (double& r : order_)
-      if (r < 0) r = std::numeric_limits<double>::quiet_NaN();
+    add_factor_times(timings_, times);
     factored_dt_ = dt;
     system_dirty_ = false;
   }
@@ -408,9 +621,9 @@ void PfvEffect::before_forces(Scene& scene) {
 #pragma omp parallel for schedule(static) if (cells >= min_parallel_items())
   for (std::int64_t c = 0; c < cells; ++c)
     volume_rate_[c] = (volume_now_[c] - last_volume_[c]) / dt;
-  solver_.solve(network_, pressure_, volume_rate_, boundary_, pressure_);
-  timings_.single_corrections += solver_.last_corrections();
-  timings_.double_fallbacks += solver_.last_fell_back() ? 1 : 0;
+  solver_->solve(network_, pressure_, volume_rate_, boundary_, pressure_);
+  timings_.single_corrections += solver_->last_corrections();
+  timings_.double_fallbacks += solver_->last_fell_back() ? 1 : 0;
   double sum = 0; // finite unless some pressure is not
 #pragma omp parallel for schedule(static) if (cells >= min_parallel_items()) reduction(+ : sum)
   for (std::int64_t c = 0; c < cells; ++c)
@@ -462,7 +675,7 @@ void PfvEffect::save_state(Scene& scene) const {
   }
   g["pressure"] = real_array(pressure_);
   if (order_.size() == network_.cell_count()) g["ordering"] = real_array(order_);
-  g["ordering_reference_flops"] = real_array({solver_.metis_flops_per_unknown()});
+  g["ordering_reference_flops"] = real_array({solver_->metis_flops_per_unknown()});
   StateArray steps;
   steps.integer = {remesh_step_, solve_step_, started_ ? 1 : 0,
                    static_cast<std::int64_t>(network_.cell_count()), ordering_age_};
@@ -470,6 +683,22 @@ void PfvEffect::save_state(Scene& scene) const {
   StateArray failures;
   failures.integer = {failed_remeshes_};
   g["remesh_failures"] = failures;
+  if (job_) { // a lagged remesh between its snapshot and its switch: rebuilt on restore
+    const RemeshJob& j = *job_;
+    g["pending_remesh_position"] = real_array(flatten(j.frame.position), 3);
+    g["pending_remesh_frame"] = real_array(frame_numbers(j.frame));
+    StateArray pending;
+    pending.integer = {j.snapshot_step,
+                       j.switch_step,
+                       j.by_deformation ? 1 : 0,
+                       j.old_ordering_age,
+                       j.dirichlet[0] ? 1 : 0,
+                       j.dirichlet[1] ? 1 : 0,
+                       static_cast<std::int64_t>(j.old_order.size())};
+    g["pending_remesh_steps"] = pending;
+    g["pending_remesh_numbers"] = real_array({j.metis_flops_per_unknown, j.dt});
+    if (!j.old_order.empty()) g["pending_remesh_ordering"] = real_array(j.old_order);
+  }
   scene.state["fluid"] = std::move(g);
 }
 
@@ -488,7 +717,7 @@ void PfvEffect::restore(const Scene& scene) {
   pressure_ = state_entry(g, "pressure", nc).real;
   if (g.count("ordering")) order_ = state_entry(g, "ordering", nc).real;
   if (g.count("ordering_reference_flops"))
-    solver_.set_metis_flops_per_unknown(state_entry(g, "ordering_reference_flops", 1).real[0]);
+    solver_->set_metis_flops_per_unknown(state_entry(g, "ordering_reference_flops", 1).real[0]);
   ordering_age_ = steps[4];
   if (g.count("remesh_failures"))
     failed_remeshes_ = state_entry(g, "remesh_failures", 1).integer[0];
@@ -499,6 +728,27 @@ void PfvEffect::restore(const Scene& scene) {
     read_frame(g, "last_solve", n, last_frame_);
     last_frame_.radius = scene.particles.radius;
     last_volume_ = state_entry(g, "last_solve_fluid_volume", nc).real;
+  }
+  if (g.count("pending_remesh_steps")) {
+    const auto& pending = state_entry(g, "pending_remesh_steps", 7).integer;
+    auto job = std::make_unique<RemeshJob>();
+    read_frame(g, "pending_remesh", n, job->frame);
+    job->frame.radius = scene.particles.radius;
+    job->snapshot_step = pending[0];
+    job->switch_step = pending[1];
+    job->by_deformation = pending[2] != 0;
+    job->old_ordering_age = pending[3];
+    job->dirichlet = {pending[4] != 0, pending[5] != 0};
+    const auto& numbers = state_entry(g, "pending_remesh_numbers", 2).real;
+    job->metis_flops_per_unknown = numbers[0];
+    job->dt = numbers[1];
+    if (pending[6] < 0 || pending[6] > std::int64_t(1) << 40)
+      throw UserError("/fluid/pending_remesh_steps: ordering size " + std::to_string(pending[6]));
+    if (pending[6] > 0)
+      job->old_order =
+          state_entry(g, "pending_remesh_ordering", static_cast<std::size_t>(pending[6])).real;
+    job_ = std::move(job);
+    launch_remesh();
   }
 }
 

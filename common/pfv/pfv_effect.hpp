@@ -12,6 +12,15 @@
 // the next fluid step, when the spheres have moved; only kMaxRemeshRetries
 // failures in a row are an error.
 //
+// With [fluid] remesh_lag = L > 0 a trigger only snapshots the packing: the
+// new mesh, its pressure carry-over plan, ordering and factor are built from the
+// snapshot on a second thread (the step loop's OpenMP team one thread smaller
+// meanwhile) while the steps go on with the old mesh and factor, and the switch
+// comes at the first fluid step L or more steps after the snapshot, waiting for
+// the build if it is not done. One thread builds at the snapshot and switches
+// at the same step: the bits never depend on the thread count or on when the
+// build finished. L = 0 builds and switches at the trigger.
+//
 // Boundaries: both plates no-flux by default; set_plate_pressure() imposes a
 // pressure on the cells touching a plate. Restart: save_state() writes
 // everything needed to continue bit-identically into scene.state["fluid"], and
@@ -26,6 +35,7 @@
 #include "pfv/viscous_shear.hpp"
 
 #include <array>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -56,6 +66,16 @@ struct PfvTimings {
   std::int64_t metis_orderings = 0;      ///< of which METIS ordered (the others carried the order)
   std::int64_t deformation_remeshes = 0; ///< of which triggered by the deformation tolerance
   std::int64_t remesh_retries = 0;       ///< remeshes put off by a step (see PfvEffect::remesh)
+  /// [fluid] remesh_lag > 0: remeshes built from a snapshot and switched to later (on a
+  /// second thread when there are two), switches that waited for their build and the
+  /// seconds they waited, switches brought forward by a particle nearing the limit of
+  /// the old mesh's continued positions, and triggers at a switch step (the new mesh
+  /// was due again when it came in: a deformation remesh every lag steps or fewer).
+  std::int64_t lagged_remeshes = 0;
+  std::int64_t lag_waits = 0;
+  double lag_wait_seconds = 0;
+  std::int64_t early_switches = 0;
+  std::int64_t back_to_back_remeshes = 0;
   std::int64_t fluid_steps = 0;
   std::int64_t steps = 0;
   std::int64_t single_corrections = 0; ///< mixed-precision solve: corrections, all fluid steps
@@ -68,6 +88,9 @@ struct PfvTimings {
 /// "double precision" or "mixed precision, 1.02 corrections per solve, 0 double
 /// fallbacks": how the fluid steps counted in `t` were solved.
 std::string solve_precision_summary(const FluidParams& p, const PfvTimings& t);
+/// "remeshes switched 40 steps after their snapshot: 12, 1 waited for its build (0.210 s),
+/// 0 brought forward, 0 due again at their switch", or "" with [fluid] remesh_lag 0.
+std::string remesh_lag_summary(const FluidParams& p, const PfvTimings& t);
 
 struct PressureStats {
   double mean = 0; ///< Pa, weighted by the cells' fluid volumes
@@ -83,6 +106,8 @@ public:
   /// Builds the pore network of the scene's packing, or the one saved in
   /// scene.state["fluid"] with its pressures when present.
   PfvEffect(const FluidParams& params, const Scene& scene);
+  /// Waits for a background remesh still running.
+  ~PfvEffect() override;
 
   std::string_view name() const override { return "pfv"; }
   unsigned hooks() const override { return kBeforeForces | kForces; }
@@ -103,11 +128,11 @@ public:
   const PfvTimings& timings() const { return timings_; }
   double bulk_modulus() const { return bulk_modulus_; }
   /// Unknowns and non-zeros of the current Cholesky factor (0 before the first fluid step).
-  std::size_t unknowns() const { return solver_.prepared() ? solver_.unknowns() : 0; }
-  double factor_nonzeros() const { return solver_.factor_nonzeros(); }
+  std::size_t unknowns() const { return solver_->prepared() ? solver_->unknowns() : 0; }
+  double factor_nonzeros() const { return solver_->factor_nonzeros(); }
   /// Share of the factor in the top separators, above the two subtrees the substitution runs
   /// side by side: one thread solves them.
-  double top_factor_share() const { return solver_.top_factor_share(); }
+  double top_factor_share() const { return solver_->top_factor_share(); }
   /// Fluid force on each particle from the latest pressure field, N.
   std::span<const Vec3> particle_forces() const { return force_; }
   /// Fluid force on each plate from the latest pressure field, N.
@@ -122,15 +147,26 @@ private:
   /// triangulation cannot be made periodic at this step, up to kMaxRemeshRetries
   /// fluid steps in a row.
   bool remesh(const Scene& scene);
-  void carry_pressure(const PoreNetwork& old_network, const std::vector<double>& old_pressure);
-  void carry_order(const PoreNetwork& old_network);
+  /// Counts a remesh whose triangulation failed; throws after kMaxRemeshRetries in a row.
+  void count_failed_remesh(std::int64_t step, const std::string& what);
+  /// Makes `built` the mesh (the old one is returned): timings, the pressures carried
+  /// over by `kept` (per new cell, the old cell with its key or -1), and the last fluid
+  /// step's positions and volumes on the new mesh.
+  PoreNetwork adopt_network(const Scene& scene, PoreNetwork built, const NetworkBuildTimes& times,
+                            const std::vector<std::int64_t>& kept);
+  void carry_pressure(const PoreNetwork& old_network, const std::vector<std::int64_t>& kept);
+  /// remesh_lag > 0: the snapshot at a trigger, the build (on a second thread when the
+  /// team has two), and the switch (false: the triangulation failed, old mesh kept).
+  void start_remesh(const Scene& scene, double dt, bool by_deformation);
+  void launch_remesh();
+  bool finish_remesh(const Scene& scene);
   void update_forces();
   void restore(const Scene& scene);
 
   FluidParams params_;
   double bulk_modulus_ = 0;
   PoreNetwork network_;
-  PressureSolver solver_;
+  std::unique_ptr<PressureSolver> solver_;
   PressureBoundary boundary_;
   bool system_dirty_ = true;
   double factored_dt_ = 0;
@@ -152,6 +188,9 @@ private:
   std::array<Vec3, 2> plate_force_{Vec3::Zero(), Vec3::Zero()};
   ShearEdges shear_edges_; ///< when [fluid] viscous_shear
   PfvTimings timings_;
+
+  struct RemeshJob; ///< a lagged remesh from its snapshot to its switch (pfv_effect.cpp)
+  std::unique_ptr<RemeshJob> job_;
 };
 
 } // namespace gouge::pfv

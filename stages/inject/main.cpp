@@ -317,5 +317,7 @@ int main(int argc, char** argv) {
           static_cast<long long>(ft.analyses), ft.remesh_seconds, ft.remesh_total(),
           static_cast<long long>(ft.fluid_steps), ft.solve,
           pfv::solve_precision_summary(cfg.fluid, ft).c_str(), ft.forces, o.out.c_str());
+    if (!o.quiet && cfg.fluid.remesh_lag > 0)
+      std::fprintf(stderr, "[inject] fluid: %s\n", pfv::remesh_lag_summary(cfg.fluid, ft).c_str());
   });
 }

@@ -115,6 +115,13 @@ int main(int argc, char** argv) {
       timed.double_fallbacks -= before.double_fallbacks;
       timed.fluid_steps -= before.fluid_steps;
       std::printf("  solve: %s\n", pfv::solve_precision_summary(cfg.fluid, timed).c_str());
+      timed.lagged_remeshes -= before.lagged_remeshes;
+      timed.lag_waits -= before.lag_waits;
+      timed.lag_wait_seconds -= before.lag_wait_seconds;
+      timed.early_switches -= before.early_switches;
+      timed.back_to_back_remeshes -= before.back_to_back_remeshes;
+      if (cfg.fluid.remesh_lag > 0)
+        std::printf("  %s\n", pfv::remesh_lag_summary(cfg.fluid, timed).c_str());
       std::printf("  factor: %.3g non-zeros, %.0f%% of them in the top separators (one thread)\n",
                   fluid->factor_nonzeros(), 100 * fluid->top_factor_share());
       std::printf("  remesh %.3f s (triangulation %.3f, geometry %.3f, assembly %.3f, analysis "
