@@ -511,7 +511,7 @@ void PfvEffect::launch_remesh() {
   job.worker = std::thread([&job, this] {
     omp_set_num_threads(1);
     job.build(network_, params_, bulk_modulus_);
-    job.done = true;
+    job.done.store(true, std::memory_order_release);
   });
 }
 
@@ -545,6 +545,9 @@ bool PfvEffect::finish_remesh(const Scene& scene) {
 void PfvEffect::before_forces(Scene& scene) {
   ++timings_.steps;
   const std::int64_t step = scene.clock.step;
+  // A build done before its switch gives its thread back to the step loop at once (the
+  // bits do not depend on the team's size); its result waits for the switch step.
+  if (job_ && job_->done.load(std::memory_order_acquire)) job_->join(nullptr);
   if (!started_) {
     last_frame_ = frame_of(scene, network_.frame);
     compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
