@@ -142,6 +142,29 @@ TEST(PfvEffect, ResumeAcrossAPendingLaggedRemeshIsBitIdentical) {
                        copy.particles.position, resumed.timings()});
 }
 
+// Between snapshot and switch the old mesh keeps serving; only a sphere a quarter
+// period from the old reference (where its continued position would go wrong)
+// brings the switch forward. Here every sphere is moved 0.3 periods along x (a
+// symmetry of the periodic layer) inside a window of 1000 steps: the next fluid
+// step switches at once, and the new mesh, from the snapshot before the move, is
+// due again there.
+TEST(PfvEffect, ASphereNearTheContinuationLimitBringsTheSwitchForward) {
+  FluidParams fp = lagged_params();
+  fp.remesh_lag = 1000;
+  Scene s = restart_scene(400);
+  PfvEffect fluid(fp, s);
+  testing::run_coupled(s, fluid, 30); // the interval's trigger at step 26: pending until 1026
+  ASSERT_EQ(fluid.timings().lagged_remeshes, 0);
+  for (Vec3& x : s.particles.position)
+    x.x() += 0.3 * s.cell.size.x();
+  testing::run_coupled(s, fluid, 2);
+  EXPECT_EQ(fluid.timings().early_switches, 1);
+  EXPECT_EQ(fluid.timings().lagged_remeshes, 1);
+  EXPECT_EQ(fluid.timings().back_to_back_remeshes, 1);
+  for (double p : fluid.pressure())
+    ASSERT_TRUE(std::isfinite(p));
+}
+
 // The pending snapshot is validated like the rest of the restart state: a missing
 // dataset is an error naming it.
 TEST(PfvEffect, AMissingPendingRemeshDatasetIsNamed) {
