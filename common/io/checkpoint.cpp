@@ -434,13 +434,16 @@ void validate_values(const Reader& r, const Scene& scene, const CheckpointInfo& 
       r.fail("attribute " + name + " is " + value_text(value) + ", must not be infinite");
   // Effect state (the fluid's pressures, the stage's progress) must be finite too; the
   // time series is a record, not state a step reads. The fluid's carried elimination
-  // order marks the cells it has no place for with NaN.
+  // orders (the mesh's and a pending background remesh's) mark the cells they have no
+  // place for with NaN.
+  const auto may_hold_nan = [](const std::string& group, const std::string& name) {
+    return group == "fluid" && (name == "ordering" || name == "pending_remesh_ordering");
+  };
   for (const auto& [group, arrays] : scene.state) {
     if (group == "time_series") continue;
     for (const auto& [name, a] : arrays)
       for (std::size_t k = 0; k < a.real.size(); ++k)
-        if (!std::isfinite(a.real[k]) &&
-            !(std::isnan(a.real[k]) && group == "fluid" && name == "ordering"))
+        if (!std::isfinite(a.real[k]) && !(std::isnan(a.real[k]) && may_hold_nan(group, name)))
           r.fail("/" + group + "/" + name + ": element " + std::to_string(k) + " is " +
                  value_text(a.real[k]) + ", must be finite");
   }

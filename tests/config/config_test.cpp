@@ -97,6 +97,16 @@ TEST(Config, SolvePrecisionIsDoubleOrMixed) {
             std::string::npos);
 }
 
+// [fluid] remesh_lag is a step count: 0 (the synchronous remesh) by default,
+// any count >= 0 taken, a negative one refused naming the file and the key.
+TEST(Config, RemeshLagIsANonNegativeStepCount) {
+  EXPECT_EQ(parse_scene_config(kGood, "scene.toml", {}).fluid.remesh_lag, 0);
+  EXPECT_EQ(parse_scene_config(kGood, "scene.toml", {"fluid.remesh_lag=40"}).fluid.remesh_lag, 40);
+  EXPECT_NE(error_of(kGood, {"fluid.remesh_lag=-1"}).find("scene.toml: [fluid] remesh_lag"),
+            std::string::npos)
+      << error_of(kGood, {"fluid.remesh_lag=-1"});
+}
+
 // YADE's conductance clamp is off unless asked for by name, with YADE's ratios by
 // default; a wrong name, a negative ratio or an upper ratio below the lower one is
 // refused with the file, section and key.

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 using namespace gouge;
 using namespace gouge::testing;
 
@@ -36,9 +38,10 @@ std::vector<std::vector<std::string>> csv_without_wall_times(const std::filesyst
 }
 
 /// Runs `stage` once straight through and once interrupted before step `at` and
-/// resumed; the two final checkpoints and CSVs must agree to the bit.
+/// resumed; the two final checkpoints and CSVs must agree to the bit. `check_resume`, when
+/// given, looks at the resumable checkpoint the interrupt wrote.
 void expect_resume_exact(const std::string& stage, const std::string& in, const std::string& extra,
-                         int at) {
+                         int at, const std::function<void(const Scene&)>& check_resume = nullptr) {
   const auto dir = scratch_dir("resume-" + stage);
   const std::string base = "--config " + kConfig + " --quiet --in " + in + " " + extra;
   const auto whole = (dir / "whole.h5").string(), parts = (dir / "parts.h5").string();
@@ -49,6 +52,7 @@ void expect_resume_exact(const std::string& stage, const std::string& in, const 
   ASSERT_EQ(first.exit_code, 130) << first.output;
   EXPECT_NE(first.output.find("--resume"), std::string::npos) << first.output;
   ASSERT_TRUE(std::filesystem::exists(dir / "parts-resume.h5"));
+  if (check_resume) check_resume(read_checkpoint((dir / "parts-resume.h5").string(), nullptr, {}));
   EXPECT_FALSE(std::filesystem::exists(parts)) << "an interrupted run writes no final output";
   const RunResult second = run_program(stage, base + " --out " + parts + " --resume", dir);
   ASSERT_EQ(second.exit_code, 0) << second.output;
@@ -80,4 +84,19 @@ TEST(Resume, InjectIsBitIdenticalAcrossPressureStepAndRemesh) {
                       "--set inject.max_steps=2600 --set inject.steps_per_pressure_step=1000 "
                       "--set inject.pressure_step=2e5 --set fluid.remesh_interval=1000",
                       1500);
+}
+
+// A background remesh pending at the interrupt ([fluid] remesh_lag 300: the interval's
+// trigger at 400 switches at 700, the interrupt comes at 600): the resumable
+// checkpoint holds the snapshot, the resumed run builds it again and switches at the
+// same step, and the results are those of the uninterrupted run.
+TEST(Resume, InjectIsBitIdenticalAcrossAPendingBackgroundRemesh) {
+  expect_resume_exact("inject", stage_chain("shear", "resume-chain").shear,
+                      "--threads 2 --set inject.max_steps=1200 "
+                      "--set inject.steps_per_pressure_step=500 --set inject.pressure_step=2e5 "
+                      "--set fluid.remesh_interval=400 --set fluid.remesh_lag=300",
+                      600, [](const Scene& s) {
+                        ASSERT_EQ(s.state.at("fluid").count("pending_remesh_steps"), 1u)
+                            << "no remesh pending at the interrupt: the test would not test it";
+                      });
 }
