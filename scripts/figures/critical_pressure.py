@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The critical pressure of a study against the Coulomb prediction, with error bars.
 
-Reads a gouge-sweep output folder (every DIR/inject-*/ instance that finished: its
+Reads one or more gouge-sweep output folders (every DIR/inject-*/ instance that finished: its
 config.toml, inject.h5, inject.csv, and the upstream shear.h5 its job.json names) and
 groups the injections by shear-stress ratio r, by whether they relaxed before the pressure
 steps ([inject] relax_max_steps > 0) and by [inject] fluid_model ("pfv" or "drained"). Per group, over the seeds, mean ± sd of:
@@ -113,18 +113,22 @@ COLUMNS = [("P_c", 1e-6), ("P_v005", 1e-6), ("P_v02", 1e-6), ("P_onset", 1e-6), 
 
 def main():
     p = gf.parser(__doc__)
-    p.add_argument("folder", help="a gouge-sweep output folder (DIR of 'gouge-sweep run SPEC --out DIR')")
+    p.add_argument("folder", nargs="+",
+                   help="gouge-sweep output folders (DIR of 'gouge-sweep run SPEC --out DIR')")
     p.add_argument("--out", required=True, help="the PNG to write")
     p.add_argument("--table", help="the CSV of per-group means and sds to write")
     p.add_argument("--title", help="the figure's title (default: the folder's name)")
     p.add_argument("--quiet", action="store_true", help="no line per file written")
     args = p.parse_args()
-    folders = sorted(f for f in glob.glob(os.path.join(args.folder, "inject-*")) if os.path.isdir(f))
-    if not folders:
-        raise gf.FigureError(f"{args.folder}: no inject-* instance folders (not a sweep's output?)")
+    folders = []
+    for top in args.folder:
+        found = sorted(f for f in glob.glob(os.path.join(top, "inject-*")) if os.path.isdir(f))
+        if not found:
+            raise gf.FigureError(f"{top}: no inject-* instance folders (not a sweep's output?)")
+        folders += found
     runs = [x for x in (instance(f) for f in folders) if x is not None]
     if not runs:
-        raise gf.FigureError(f"{args.folder}: no finished injection (no inject-*/inject.h5)")
+        raise gf.FigureError(f"{args.folder[0]}: no finished injection (no inject-*/inject.h5)")
     groups = {}
     for x in runs:
         groups.setdefault((x["fluid_model"], x["relax_max_steps"] > 0, x["ratio"]), []).append(x)
@@ -196,7 +200,7 @@ def main():
     ax.set_xlabel("r = τ / τ_ss ([inject] shear_stress_ratio)")
     ax.set_ylabel("pore pressure at slip [MPa]")
     n_seeds = len({x["seed"] for x in runs})
-    ax.set_title(args.title or f"{os.path.basename(os.path.normpath(args.folder))}: "
+    ax.set_title(args.title or f"{', '.join(os.path.basename(os.path.normpath(f)) for f in args.folder)}: "
                  f"{len(runs)} injections, {n_seeds} seeds, mean ± sd", fontsize=10)
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
