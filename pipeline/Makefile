@@ -153,5 +153,5 @@ YADE_THREADS    ?= 1,2
 YADE_FLAGS      ?=
 root_path = $(abspath $(if $(filter /%,$(1)),$(1),$(ROOT)/$(1)))
 bench-yade: bench-deps build
-	/usr/bin/python3 $(ROOT)/tests/benchmarks/yade/compare.py $(call root_path,$(YADE_CHECKPOINT)) \
+	/usr/bin/python3 $(ROOT)/bench/yade/compare.py $(call root_path,$(YADE_CHECKPOINT)) \
 	  --config $(call root_path,$(YADE_CONFIG)) --threads $(YADE_THREADS) --bin $(BIN) $(YADE_FLAGS)

@@ -1,4 +1,4 @@
-# One GoogleTest program per folder (tests/<dir>/*.cpp -> test_<dir>), so a
+# One GoogleTest program per folder (tests/<dir>/<thing>_test.cpp -> test_<dir>), so a
 # broken test in one area does not stop the others from building.
 include(GoogleTest)
 
@@ -11,8 +11,13 @@ target_compile_definitions(gouge_test_support PRIVATE GOUGE_SOURCE_DIR="${CMAKE_
 file(GLOB GOUGE_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${GOUGE_TEST_DIRS})
   get_filename_component(name ${dir} NAME)
-  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "benchmarks" AND NOT name STREQUAL "support")
+  if(IS_DIRECTORY ${dir} AND NOT name STREQUAL "support")
     file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+    foreach(src ${sources})
+      if(NOT src MATCHES "_test\\.cpp$")
+        message(FATAL_ERROR "${src}: a test file is named <thing>_test.cpp")
+      endif()
+    endforeach()
     if(sources)
       add_executable(test_${name} ${sources})
       target_link_libraries(test_${name} PRIVATE gouge_test_support GTest::gtest GTest::gtest_main)
@@ -30,20 +35,9 @@ endforeach()
 # the programs as a user would; every case under a timeout. Debian's python3 has h5py.
 foreach(part bad faults)
   add_test(NAME robustness_${part}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/robustness.py
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/robustness/robustness_test.py
                    --bin ${CMAKE_BINARY_DIR}/bin --source ${CMAKE_SOURCE_DIR} --only ${part})
   set_tests_properties(robustness_${part} PROPERTIES TIMEOUT 400)
-endforeach()
-
-# Benchmark programs print their figures; they are never run by ctest.
-# tests/benchmarks/<name>.cpp -> build/bin/bench-<name>
-file(GLOB GOUGE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/*.cpp)
-foreach(src ${GOUGE_BENCH_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(bench-${name} ${src})
-  target_link_libraries(bench-${name} PRIVATE gouge_test_support)
-  target_compile_definitions(bench-${name} PRIVATE GOUGE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-                             GOUGE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 endforeach()
 
 # gouge-sweep (tests/sweep, Python 3 unittest): the spec and its DAG, the local engine, and

@@ -46,14 +46,6 @@ std::string shape_string(const std::vector<hsize_t>& dims) {
   return s.str();
 }
 
-std::vector<double> flatten(const std::vector<Vec3>& v) {
-  std::vector<double> out(3 * v.size());
-  for (std::size_t p = 0; p < v.size(); ++p)
-    for (int k = 0; k < 3; ++k)
-      out[3 * p + k] = v[p][k];
-  return out;
-}
-
 // ---- writing ---------------------------------------------------------------
 
 /// A reason why the scene cannot be written as it is (a bug in the caller, not I/O).

@@ -1,9 +1,6 @@
 #include "io/pore_pressure_vtu.hpp"
 #include "io/vtk_write.hpp"
 
-#include "core/errors.hpp"
-
-#include <filesystem>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -80,17 +77,9 @@ void write_pore_pressure_vtu(const std::string& path, const pfv::PoreNetwork& ne
   grid->GetCellData()->AddArray(plate_data);
   grid->GetCellData()->SetActiveScalars("pressure");
 
-  const std::string tmp = path + ".tmp";
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
-  writer->SetFileName(tmp.c_str());
   writer->SetInputData(grid);
-  writer->SetDataModeToAppended();
-  if (writer->Write() != 1) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw UserError(path + ": cannot write the pore pressure VTK file");
-  }
-  commit_temporary(tmp, path);
+  write_xml_atomic(path, writer, "pore pressure VTK file");
 }
 
 } // namespace gouge

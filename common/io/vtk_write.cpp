@@ -6,6 +6,7 @@
 #include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLWriter.h>
 
 namespace gouge {
 
@@ -18,18 +19,22 @@ void commit_temporary(const std::string& tmp, const std::string& path) {
   }
 }
 
-void write_polydata_atomic(const std::string& path, vtkPolyData* data) {
+void write_xml_atomic(const std::string& path, vtkXMLWriter* writer, const std::string& what) {
   const std::string tmp = path + ".tmp";
-  vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(tmp.c_str());
-  writer->SetInputData(data);
   writer->SetDataModeToAppended();
   if (writer->Write() != 1) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    throw UserError(path + ": cannot write the VTK file");
+    throw UserError(path + ": cannot write the " + what);
   }
   commit_temporary(tmp, path);
+}
+
+void write_polydata_atomic(const std::string& path, vtkPolyData* data) {
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(data);
+  write_xml_atomic(path, writer, "VTK file");
 }
 
 } // namespace gouge

@@ -5,8 +5,13 @@
 #include <string>
 
 class vtkPolyData;
+class vtkXMLWriter;
 
 namespace gouge {
+
+/// Runs a VTK XML writer (its input already set) in appended binary mode on "<path>.tmp",
+/// then renames it into place. Throws UserError naming the path ("cannot write the <what>").
+void write_xml_atomic(const std::string& path, vtkXMLWriter* writer, const std::string& what);
 
 /// Writes binary appended VTK XML PolyData. Throws UserError naming the path on failure.
 void write_polydata_atomic(const std::string& path, vtkPolyData* data);

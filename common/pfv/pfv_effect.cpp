@@ -47,14 +47,6 @@ StateArray real_array(std::vector<double> v, std::size_t columns = 1) {
   return a;
 }
 
-std::vector<double> flatten(const std::vector<Vec3>& v) {
-  std::vector<double> out(3 * v.size());
-  for (std::size_t i = 0; i < v.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      out[3 * i + k] = v[i][k];
-  return out;
-}
-
 std::vector<double> frame_numbers(const MeshFrame& f) {
   return {f.cell_size.x(), f.cell_size.y(), f.cell_size.z(), f.plate_y[kBottom], f.plate_y[kTop]};
 }

@@ -12,7 +12,7 @@ stages, and fill the disk half way through a write (ulimit -f): the previous fil
 a resumable checkpoint exists where one is promised, and --resume agrees with an uninterrupted
 run to the bit, as gouge-compare reports it.
 
-usage: robustness.py --bin BUILD/bin --source SOURCE [--only bad|faults] [--keep]
+usage: robustness_test.py --bin BUILD/bin --source SOURCE [--only bad|faults] [--keep]
 """
 import argparse
 import hashlib

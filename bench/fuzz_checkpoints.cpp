@@ -13,7 +13,7 @@
 //
 // usage: bench-fuzz_checkpoints DIR [EDITS_PER_STAGE=200] [SEED=1]
 //   DIR holds generate.h5, compact.h5 and shear.h5 of configs/test_small.toml (as the
-//   robustness harness makes them: tests/robustness/robustness.py --keep) and small.toml.
+//   robustness harness makes them: tests/robustness/robustness_test.py --keep) and small.toml.
 #include "core/random.hpp"
 #include "io/hdf5_file.hpp"
 

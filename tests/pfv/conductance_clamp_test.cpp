@@ -1,5 +1,5 @@
 // [fluid] conductance_clamp = "yade": YADE's clampKValues on the same packing as YADE,
-// against the numbers YADE 2023.02a computed on it (tests/benchmarks/yade/).
+// against the numbers YADE 2023.02a computed on it (bench/yade/).
 #include "../support/stage_runner.hpp"
 #include "config/scene_config.hpp"
 #include "io/checkpoint.hpp"
@@ -23,9 +23,9 @@ struct YadeRow {
   std::size_t cells = 0;
 };
 
-/// tests/benchmarks/yade/yade_permeability.csv: clamp,k_y,globalK,cells after # comments.
+/// bench/yade/yade_permeability.csv: clamp,k_y,globalK,cells after # comments.
 std::map<std::string, YadeRow> yade_reference() {
-  std::ifstream f(gouge::testing::source_path("tests/benchmarks/yade/yade_permeability.csv"));
+  std::ifstream f(gouge::testing::source_path("bench/yade/yade_permeability.csv"));
   std::map<std::string, YadeRow> rows;
   std::string line;
   bool header = true;
@@ -50,7 +50,7 @@ std::map<std::string, YadeRow> yade_reference() {
 Scene committed_packing(std::string* config_toml = nullptr) {
   CheckpointInfo info;
   const Scene s = read_checkpoint(
-      gouge::testing::source_path("tests/benchmarks/yade/clamp_packing.h5"), &info, {});
+      gouge::testing::source_path("bench/yade/clamp_packing.h5"), &info, {});
   if (config_toml) *config_toml = info.config_toml;
   return s;
 }

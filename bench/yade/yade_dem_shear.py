@@ -1,5 +1,5 @@
 # YADE side of the drained-shear step-rate benchmark (issue 3).
-#   yade -n -x -j2 tests/benchmarks/yade/yade_dem_shear.py CHECKPOINT.h5 CONFIG.toml [STEPS] [WARMUP]
+#   yade -n -x -j2 bench/yade/yade_dem_shear.py CHECKPOINT.h5 CONFIG.toml [STEPS] [WARMUP]
 # Builds the gouge checkpoint's shear scene in YADE (gouge_scene.py says how it matches
 # gouge's), runs WARMUP steps, then times STEPS steps and prints one parseable line:
 #   YADE_DEM threads=2 particles=12000 steps=300 seconds=... steps_per_s=...

@@ -1,13 +1,13 @@
 # YADE side of the conductance-clamp comparison (issue 25, item 7): k_y of a gouge
 # checkpoint's packing from YADE's PeriodicFlowEngine, without its conductance clamp
 # (clampKValues = False) and with it (True, YADE's default), written to a CSV:
-#   yade -n -x -j1 tests/benchmarks/yade/yade_permeability.py CHECKPOINT.h5 CONFIG.toml OUT.csv
-# The committed reference, tests/benchmarks/yade/yade_permeability.csv, is
-#   yade -n -x -j1 tests/benchmarks/yade/yade_permeability.py \
-#       tests/benchmarks/yade/clamp_packing.h5 configs/test_small.toml \
-#       tests/benchmarks/yade/yade_permeability.csv
+#   yade -n -x -j1 bench/yade/yade_permeability.py CHECKPOINT.h5 CONFIG.toml OUT.csv
+# The committed reference, bench/yade/yade_permeability.csv, is
+#   yade -n -x -j1 bench/yade/yade_permeability.py \
+#       bench/yade/clamp_packing.h5 configs/test_small.toml \
+#       bench/yade/yade_permeability.csv
 # (clamp_packing.h5: `gouge-generate` then `gouge-compact` with configs/test_small.toml,
-# 300 spheres; tests/pfv/test_conductance_clamp.cpp compares gouge with it.)
+# 300 spheres; tests/pfv/conductance_clamp_test.cpp compares gouge with it.)
 # The spheres and plates are gouge_scene.build's (the plates' faces at the checkpoint's
 # plate y, everything at rest; the flow engine's planes at the faces, see below); each engine has [fluid]'s viscosity, an incompressible
 # fluid (fluidBulkModulus = 0: one steady solve), p = 1 Pa imposed on the bottom plate
@@ -96,7 +96,7 @@ with open(a[2], "w") as f:
     f.write("# k_y of %s (%d spheres) from YADE %s's PeriodicFlowEngine, 1 thread, without\n"
             "# (none) and with (yade) clampKValues, minKdivKmean 1e-4, maxKdivKmean 100;\n"
             "# globalK as YADE's debug output prints it. Made by\n"
-            "#   yade -n -x -j1 tests/benchmarks/yade/yade_permeability.py %s %s %s\n" %
+            "#   yade -n -x -j1 bench/yade/yade_permeability.py %s %s %s\n" %
             (os.path.basename(a[0]), s["count"], yade.config.version, a[0], a[1], a[2]))
     f.write("clamp,k_y,globalK,cells\n")
     for name, r in rows:

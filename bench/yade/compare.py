@@ -3,7 +3,7 @@
 scripts of this folder on the same checkpoint, one after the other on this machine, and
 prints the ratios.
 
-  tests/benchmarks/yade/compare.py CHECKPOINT.h5 [--config configs/paper.toml]
+  bench/yade/compare.py CHECKPOINT.h5 [--config configs/paper.toml]
       [--threads 1,2] [--bin build/bin] [--dem-steps 300] [--repeat 1] [--fluid-steps 100]
       [--skip-fluid] [--logs DIR]
 

@@ -1,6 +1,6 @@
 # YADE side of the fluid benchmarks (issues 4 and 5): PeriodicFlowEngine on the gouge
 # checkpoint's shear scene.
-#   yade -n -x -j2 tests/benchmarks/yade/yade_pfv.py CHECKPOINT.h5 CONFIG.toml [STEPS] [DRY_STEPS]
+#   yade -n -x -j2 bench/yade/yade_pfv.py CHECKPOINT.h5 CONFIG.toml [STEPS] [DRY_STEPS]
 # The scene is gouge_scene.build's (the drained shear of yade_dem_shear.py) plus a
 # PeriodicFlowEngine with [fluid]'s viscosity, bulk modulus and remesh interval, an
 # imposed pressure (0) on the bottom plate and no flux through the top one, the mesh
