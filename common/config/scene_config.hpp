@@ -1,18 +1,23 @@
 // The whole scene's configuration: one TOML file, every section validated at
 // load (unknown sections and keys are errors), each section a struct with its
-// defaults and units. Stages read the sections they need.
+// defaults. Each key is declared once (config/keys.hpp), beside the struct of its
+// section: the effects' sections beside the effect ([material] the contact law,
+// [time] the time step, [plate_servo] and [shear_stress_servo] the plate control,
+// [fluid] the pfv effect), the stages' sections here. Stages read the sections they need.
 #pragma once
 
+#include "config/keys.hpp"
+#include "dem/linear_coulomb_contact.hpp"
+#include "dem/plate_control.hpp"
+#include "dem/time_step.hpp"
+#include "pfv/fluid_params.hpp"
+
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 namespace gouge {
-
-/// The sections of a scene config.
-inline constexpr const char* kSectionNames[] = {
-    "sample", "material", "time",   "plate_servo",        "output", "compact",
-    "shear",  "fluid",    "inject", "shear_stress_servo", "post"};
 
 /// The effects a stage's `effects` list may name: the table of effects/registry.cpp
 /// (tests/config checks that the two agree).
@@ -21,125 +26,159 @@ inline constexpr const char* kEffectNames[] = {
 
 struct SampleParams { // [sample], gouge-generate
   std::int64_t count = 12000;
-  double diameter_min = 0.066e-3; ///< m
-  double diameter_max = 0.133e-3; ///< m
-  double density = 2600.0;        ///< kg/m^3
-  double cell_x = 2.3e-3;         ///< m, periodic length along x
-  double cell_z = 2.3e-3;         ///< m, periodic length along z
+  double diameter_min = 0.066e-3;
+  double diameter_max = 0.133e-3;
+  double density = 2600.0;
+  double cell_x = 2.3e-3;
+  double cell_z = 2.3e-3;
   std::uint64_t seed = 1;
-  double initial_solid_fraction = 0.25; ///< solid fraction of the loose generated box
+  double initial_solid_fraction = 0.25;
 };
 
 /// The expected total volume of the spheres of [sample] (m^3), from the count and the
 /// diameter range alone: what generation will allocate for, and how thick a layer makes.
 double expected_solid_volume(const SampleParams& sample);
 
-struct MaterialParams {               // [material]
-  double contact_modulus = 1e9;       ///< Pa; k_n = 2 E r1 r2 / (r1 + r2)
-  double stiffness_ratio = 0.25;      ///< k_s / k_n
-  double friction_angle_rad = 0.5236; ///< rad, shear and injection
+void declare_keys(Keys& k, SampleParams& p); // in scene_config.cpp: its rules need the volume
+
+/// [material]: the contact law's parameters (dem/linear_coulomb_contact.hpp).
+using MaterialParams = ContactLawParams;
+
+struct OutputParams { // [output]
+  std::int64_t csv_interval = 1000;
+  double progress_interval = 2.0;
 };
 
-struct TimeParams {                 // [time]
-  double step_factor = 0.5;         ///< dt = f * min r sqrt(rho / E)
-  bool allow_unstable_step = false; ///< accept f > 1 (above the critical estimate)
-  double max_overlap_ratio = 0.2; ///< an input overlap above this × the smaller radius is refused
-};
-
-struct PlateServoParams {    // [plate_servo], vertical servo of the top plate on sigma_n
-  double gain = 0.5;         ///< m/s of plate velocity per unit relative stress error
-  double max_velocity = 0.5; ///< m/s, cap of the plate's vertical speed
-  /// s; the integral part's time (v_I grows by gain · error · dt / integral_time each step),
-  /// which takes over the velocity a dilating layer needs so that the mean σ_n error goes
-  /// to zero; 0 = proportional only (dem/plate_control.hpp). 1e-4 s: damping ratio 1.6 on
-  /// the paper layer at gain 1 (stiffer or thinner layers and higher gains: more damped)
-  double integral_time = 1e-4;
-};
-
-struct OutputParams {               // [output]
-  std::int64_t csv_interval = 1000; ///< steps between time-series rows
-  double progress_interval = 2.0;   ///< s of wall time between progress lines
-};
+inline void declare_keys(Keys& k, OutputParams& p) {
+  k.integer("csv_interval", p.csv_interval, "steps", {1},
+            "steps between time-series rows; also the shear stage's steady-state test interval "
+            "and the injection's slip-velocity interval");
+  k.number("progress_interval", p.progress_interval, "s", Range::positive(),
+           "wall time between progress lines");
+}
 
 struct CompactParams { // [compact], gouge-compact
   std::vector<std::string> effects{"contacts", "damping", "plate_servo"};
-  double normal_stress = 5e6;               ///< Pa, target sigma_n
-  double friction_angle_rad = 0.01745;      ///< rad, small friction for a dense sample
-  double damping = 0.3;                     ///< Cundall local damping coefficient
-  double stress_tolerance = 0.01;           ///< |sigma_n - target| / target at equilibrium
-  double unbalanced_force_tolerance = 0.01; ///< mean |resultant| / mean |contact force|
-  std::int64_t check_interval = 200;        ///< steps between equilibrium checks
-  std::int64_t max_steps = 2000000;         ///< guard; 0 = no limit
+  double normal_stress = 5e6;
+  double compaction_friction_angle_rad = 0.01745;
+  double damping = 0.3;
+  double stress_tolerance = 0.01;
+  double unbalanced_force_tolerance = 0.01;
+  std::int64_t check_interval = 200;
+  std::int64_t max_steps = 2000000;
 };
+
+inline void declare_keys(Keys& k, CompactParams& p) {
+  k.effects("effects", p.effects, {"contacts", "plate_servo"}, "effects of the stage");
+  k.number("normal_stress", p.normal_stress, "Pa", Range::positive(),
+           "target σ_n (also the servo's target in shear and injection)");
+  k.renamed("friction_angle_rad");
+  k.number("compaction_friction_angle_rad", p.compaction_friction_angle_rad, "rad",
+           {0, M_PI / 2, false, true},
+           "φ of the contacts while compacting (1°: a dense sample); shear and injection use "
+           "[material] friction_angle_rad");
+  k.number("damping", p.damping, "–", {0, 1, false, true}, "Cundall local damping λ");
+  k.number("stress_tolerance", p.stress_tolerance, "–", {0, 1, true, true},
+           "|σ_n − target| / target at equilibrium");
+  k.number("unbalanced_force_tolerance", p.unbalanced_force_tolerance, "–", {0, 1, true, false},
+           "mean resultant / mean contact force at equilibrium");
+  k.integer("check_interval", p.check_interval, "steps", {1}, "steps between equilibrium checks");
+  k.integer("max_steps", p.max_steps, "steps", {0}, "guard; 0 = no limit");
+}
 
 struct ShearParams { // [shear], gouge-shear
   std::vector<std::string> effects{"contacts", "plate_servo", "plate_drive"};
-  double velocity = 0.02; ///< m/s, top plate along x
+  double velocity = 0.02;
   double damping = 0.0;
-  double glue_distance = 0.0;           ///< m, extra gap within which a particle is glued
-  double max_strain = 3.0;              ///< guard on shear strain (slip / thickness)
-  double min_strain = 0.3;              ///< no steady state is declared before this strain
-  double steady_window = 0.3;           ///< shear strain of the steady-state window
-  double steady_trend_tolerance = 0.02; ///< |slope * window| of mu over the window
-  double steady_porosity_trend_tolerance = 0.005; ///< same for porosity
-  double steady_band = 0.06;                      ///< std of mu over the window must be below this
-  std::int64_t checkpoint_every = 200000;         ///< steps between resumable checkpoints; 0 = none
+  double glue_distance = 0.0;
+  double max_strain = 3.0;
+  double min_strain = 0.3;
+  double steady_window = 0.3;
+  double steady_trend_tolerance = 0.02;
+  double steady_porosity_trend_tolerance = 0.005;
+  double steady_band = 0.06;
+  std::int64_t checkpoint_every = 200000;
   std::int64_t max_steps = 0;
 };
 
-struct FluidParams {                   // [fluid], the pfv effect
-  double viscosity = 1e-3;             ///< Pa s
-  double bulk_modulus = 2.2e9;         ///< Pa, K_w
-  double saturation = 1.0;             ///< S_r; below 1 uses SI eq. 5
-  double air_bulk_modulus = 1.0e5;     ///< Pa, K_a
-  std::int64_t remesh_interval = 1000; ///< steps between pore-mesh rebuilds
-  double remesh_strain_tolerance =
-      0.05;                         ///< remesh early when a cell's volume changed by this fraction
-  std::int64_t solve_interval = 1;  ///< DEM steps per fluid step
-  double min_fluid_fraction = 0.01; ///< floor of V_f / V_tet
-  bool viscous_shear = false;       ///< add the viscous shear force (SI eq. 9, third term)
-  /// Pressure solve ([fluid].solve_precision): false ("double") = one
-  /// double-precision substitution per fluid step; true ("mixed") = refinement
-  /// from the previous pressures by a single-precision copy of the factor until
-  /// the componentwise backward error is at most solve_tolerance.
-  bool mixed_precision_solve = true;
-  double solve_tolerance = 1e-8; ///< componentwise backward error of the mixed solve
-  /// [fluid].conductance_clamp: false ("none", the published model) or true ("yade":
-  /// YADE's clampKValues, every throat conductance into [min, max] ratio x globalK).
-  bool yade_conductance_clamp = false;
-  double conductance_clamp_min_ratio = 1e-4; ///< YADE's minKdivKmean
-  double conductance_clamp_max_ratio = 100;  ///< YADE's maxKdivKmean
-};
-
-struct ShearStressServoParams { // [shear_stress_servo], PI servo of the top plate's x velocity
-  double gain = 2.0;            ///< m/s of plate velocity per unit relative stress error
-  double integral_time = 6e-5;  ///< s, integral time of the servo
-  double max_velocity = 1.0;    ///< m/s, cap: a rupture shows as the plate running to it
-};
+inline void declare_keys(Keys& k, ShearParams& p) {
+  k.effects("effects", p.effects, {"contacts", "plate_drive"}, "effects of the stage");
+  k.number("velocity", p.velocity, "m/s", {}, "top plate along x");
+  k.number("damping", p.damping, "–", {0, 1, false, true},
+           "Cundall λ, used only when `damping` is listed");
+  k.number("glue_distance", p.glue_distance, "m", Range::non_negative(),
+           "extra gap within which a particle is glued to a plate at shear start");
+  k.number("max_strain", p.max_strain, "–", Range::positive(),
+           "guard on shear strain (slip / thickness)");
+  k.number("min_strain", p.min_strain, "–", Range::non_negative(),
+           "no steady state is declared before this strain");
+  k.number("steady_window", p.steady_window, "–", Range::positive(),
+           "shear strain of the steady-state window");
+  k.number("steady_trend_tolerance", p.steady_trend_tolerance, "–", Range::positive(),
+           "|slope × window| of μ over the window");
+  k.number("steady_porosity_trend_tolerance", p.steady_porosity_trend_tolerance, "–",
+           Range::positive(), "the same for the porosity");
+  k.number("steady_band", p.steady_band, "–", Range::positive(),
+           "standard deviation of μ over the window must be below this");
+  k.integer("checkpoint_every", p.checkpoint_every, "steps", {0},
+            "steps between resumable checkpoints; 0 = none");
+  k.integer("max_steps", p.max_steps, "steps", {0}, "guard; 0 = no limit");
+}
 
 struct InjectParams { // [inject], gouge-inject
   std::vector<std::string> effects{"contacts", "plate_servo", "shear_stress_servo", "pfv"};
-  double shear_stress_ratio = 0.8; ///< tau held at this fraction of tau_ss
-  double pressure_step = 1e5;      ///< Pa
+  double shear_stress_ratio = 0.8;
+  double pressure_step = 1e5;
   std::int64_t steps_per_pressure_step = 3000;
-  double max_pressure = 5e6; ///< Pa, stop when reached
+  double max_pressure = 5e6;
   double damping = 0.0;
-  double rupture_slip_velocity =
-      0.1; ///< m/s, row-mean slip velocity that fires the rupture trigger
-  double slip_after_rupture = 0.1e-3;          ///< m, run this much slip past the trigger
-  std::vector<double> snapshot_pressures{5e5}; ///< Pa, creep snapshots (end of these levels)
+  double rupture_slip_velocity = 0.1;
+  double slip_after_rupture = 0.1e-3;
+  std::vector<double> snapshot_pressures{5e5};
   std::int64_t checkpoint_every = 0;
   std::int64_t max_steps = 0;
 };
 
-struct PostParams {                        // [post], gouge-post
-  double slice_thickness_diameters = 15.0; ///< slice thickness in mean diameters
-  double slice_center_z = -1.0;            ///< m; negative = the middle of the cell
-  double plate_exclusion = -1.0;           ///< m; sliding contacts closer to a plate are left out;
-                                           ///< negative = 2 mean diameters
-  double porosity_band_exclusion = -1.0;   ///< m; central-band porosity leaves this much out
-                                           ///< at each plate; negative = 3 max diameters
+inline void declare_keys(Keys& k, InjectParams& p) {
+  k.effects("effects", p.effects, {"contacts", "pfv"}, "effects of the stage");
+  k.number("shear_stress_ratio", p.shear_stress_ratio, "–", {0, 10},
+           "τ held at this fraction of the input's tau_ss");
+  k.number("pressure_step", p.pressure_step, "Pa", Range::positive(),
+           "pore-pressure increment per level");
+  k.integer("steps_per_pressure_step", p.steps_per_pressure_step, "steps", {1}, "steps per level");
+  k.number("max_pressure", p.max_pressure, "Pa", Range::positive(),
+           "stop when the next level would pass it");
+  k.number("damping", p.damping, "–", {0, 1, false, true},
+           "Cundall λ, used only when `damping` is listed");
+  k.number("rupture_slip_velocity", p.rupture_slip_velocity, "m/s", Range::positive(),
+           "row-mean slip velocity that fires the rupture trigger");
+  k.number("slip_after_rupture", p.slip_after_rupture, "m", Range::non_negative(),
+           "slip run past the trigger before stopping");
+  k.numbers("snapshot_pressures", p.snapshot_pressures, "Pa", Range::non_negative(),
+            "creep snapshots at the end of the levels holding these pressures");
+  k.integer("checkpoint_every", p.checkpoint_every, "steps", {0},
+            "steps between resumable checkpoints; 0 = none");
+  k.integer("max_steps", p.max_steps, "steps", {0}, "guard; 0 = no limit");
+}
+
+struct PostParams { // [post], gouge-post
+  double slice_thickness_diameters = 15.0;
+  double slice_center_z = -1.0;
+  double plate_exclusion = -1.0;
+  double porosity_band_exclusion = -1.0;
 };
+
+inline void declare_keys(Keys& k, PostParams& p) {
+  k.number("slice_thickness_diameters", p.slice_thickness_diameters, "mean diameters",
+           Range::positive(), "thickness of the vertical slice (normal to z)");
+  k.number("slice_center_z", p.slice_center_z, "m", {},
+           "z of the slice's centre; negative = the middle of the cell");
+  k.number("plate_exclusion", p.plate_exclusion, "m", {},
+           "sliding contacts closer to a plate are left out; negative = 2 mean diameters");
+  k.number("porosity_band_exclusion", p.porosity_band_exclusion, "m", {},
+           "the central band's porosity (every stage) leaves this much out at each plate; "
+           "negative = 3 maximum diameters");
+}
 
 struct SceneConfig {
   std::string file;                   ///< path as given
@@ -159,6 +198,16 @@ struct SceneConfig {
   InjectParams inject;
   PostParams post;
 };
+
+/// One section of a scene config: its name, who reads it, and its key declarations.
+struct ConfigSection {
+  const char* name;
+  const char* read_by; ///< the stage or effect that uses it
+  void (*declare)(Keys&, SceneConfig&);
+};
+
+/// The sections, in the order the reader validates them and the reference lists them.
+const std::vector<ConfigSection>& config_sections();
 
 /// Reads, applies "section.key=value" overrides, validates every section.
 /// Throws UserError with a one-line message naming the file and key.

@@ -3,6 +3,8 @@
 // the file and the key path: "demo.toml: [compact] normal_stress: must be > 0 (got -1)".
 #pragma once
 
+#include "config/keys.hpp"
+
 #include <cstdint>
 #include <limits>
 #include <set>
@@ -17,18 +19,6 @@ class table;
 } // namespace toml
 
 namespace gouge {
-
-/// Closed or open bounds for a number.
-struct Range {
-  double min = -std::numeric_limits<double>::infinity();
-  double max = std::numeric_limits<double>::infinity();
-  bool min_open = false;
-  bool max_open = false;
-  static Range positive() { return {0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0, std::numeric_limits<double>::infinity()}; }
-  static Range fraction() { return {0, 1}; }
-  static Range closed(double a, double b) { return {a, b}; }
-};
 
 class TableReader {
 public:

@@ -5,6 +5,7 @@
 // particle contacts is in contact_batch.hpp); no I/O.
 #pragma once
 
+#include "config/keys.hpp"
 #include "core/scene.hpp"
 #include "core/vec.hpp"
 
@@ -12,12 +13,23 @@
 
 namespace gouge {
 
+/// The law's parameters; [material] in a scene config (the compaction stage replaces φ
+/// by [compact] compaction_friction_angle_rad).
 struct ContactLawParams {
-  double contact_modulus = 1e9;       ///< Pa, E
-  double stiffness_ratio = 0.25;      ///< k_s / k_n
-  double friction_angle_rad = 0.5236; ///< rad, φ
+  double contact_modulus = 1e9;
+  double stiffness_ratio = 0.25;
+  double friction_angle_rad = 0.5236;
   double tan_friction() const { return std::tan(friction_angle_rad); }
 };
+
+inline void declare_keys(Keys& k, ContactLawParams& p) {
+  k.number("contact_modulus", p.contact_modulus, "Pa", Range::positive(),
+           "E in k_n = 2 E r1 r2 / (r1 + r2) (a plate: k_n = E r); the SI's k_n/D_p");
+  k.number("stiffness_ratio", p.stiffness_ratio, "–", Range::non_negative(), "k_s / k_n");
+  k.number("friction_angle_rad", p.friction_angle_rad, "rad", {0, M_PI / 2, false, true},
+           "φ of the Coulomb cap |F_t| ≤ F_n tan φ in shear and injection; the SI's "
+           "\"μ_p = 0.52\" is this angle (30°)");
+}
 
 /// Normal stiffness of two spheres (N/m). A plate acts as a sphere of the same radius
 /// (YADE's Ip2_FrictMat_FrictMat_FrictPhys for walls), so k_n = E r.

@@ -20,6 +20,7 @@
 // plate answers a stress error within ~1/a ≈ 1e-5 s.
 #pragma once
 
+#include "config/keys.hpp"
 #include "effects/effect.hpp"
 
 namespace gouge {
@@ -39,6 +40,24 @@ struct NormalStressServoParams {
   double max_velocity = 0.5;  ///< m/s
   double integral_time = 0;   ///< s; 0: proportional only
 };
+
+struct PlateServoParams { // [plate_servo]
+  double gain = 0.5;
+  double max_velocity = 0.5;
+  double integral_time = 1e-4;
+};
+
+inline void declare_keys(Keys& k, PlateServoParams& p) {
+  k.number("gain", p.gain, "m/s", Range::positive(),
+           "top plate's vertical speed per unit relative stress error");
+  k.number("max_velocity", p.max_velocity, "m/s", Range::positive(), "cap of that speed");
+  // 1e-4 s: damping ratio 1.6 on the paper layer at gain 1 (stiffer or thinner layers and
+  // higher gains: more damped).
+  k.number("integral_time", p.integral_time, "s", Range::non_negative(),
+           "integral part: each step the integral velocity grows by gain · error · dt / "
+           "integral_time, which takes over the velocity a dilating layer needs; 0 = "
+           "proportional only");
+}
 
 class NormalStressServo final : public Effect {
 public:
@@ -78,6 +97,21 @@ struct ShearStressControlParams {
   double integral_time = 6e-5; ///< s
   double max_velocity = 1.0;   ///< m/s
 };
+
+struct ShearStressServoParams { // [shear_stress_servo]
+  double gain = 2.0;
+  double integral_time = 6e-5;
+  double max_velocity = 1.0;
+};
+
+inline void declare_keys(Keys& k, ShearStressServoParams& p) {
+  k.number("gain", p.gain, "m/s", Range::positive(),
+           "top plate's x speed per unit relative shear-stress error");
+  k.number("integral_time", p.integral_time, "s", Range::positive(),
+           "integral time of the PI servo");
+  k.number("max_velocity", p.max_velocity, "m/s", Range::positive(),
+           "cap: a rupture shows as the plate running to it");
+}
 
 class ShearStressServo final : public Effect {
 public:

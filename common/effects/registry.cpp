@@ -17,34 +17,28 @@ namespace {
 
 std::unique_ptr<Effect> make_contacts(const EffectContext& c) {
   ContactEffectParams p;
-  p.law.contact_modulus = c.config.material.contact_modulus;
-  p.law.stiffness_ratio = c.config.material.stiffness_ratio;
-  p.law.friction_angle_rad = c.friction_angle_rad;
+  p.law = c.contact_law;
   return std::make_unique<ContactEffect>(p, c.scene);
 }
 
 std::unique_ptr<Effect> make_damping(const EffectContext& c) {
-  return std::make_unique<LocalDamping>(LocalDampingParams{c.damping});
+  return std::make_unique<LocalDamping>(c.damping);
 }
 
 std::unique_ptr<Effect> make_plate_servo(const EffectContext& c) {
-  const auto& p = c.config.plate_servo;
-  return std::make_unique<NormalStressServo>(
-      NormalStressServoParams{c.normal_stress, p.gain, p.max_velocity, p.integral_time}, c.scene);
+  return std::make_unique<NormalStressServo>(c.plate_servo, c.scene);
 }
 
 std::unique_ptr<Effect> make_plate_drive(const EffectContext& c) {
-  return std::make_unique<PlateDrive>(PlateDriveParams{c.shear_velocity});
+  return std::make_unique<PlateDrive>(c.plate_drive);
 }
 
 std::unique_ptr<Effect> make_shear_stress_servo(const EffectContext& c) {
-  const auto& p = c.config.shear_stress_servo;
-  return std::make_unique<ShearStressServo>(
-      ShearStressControlParams{c.shear_stress, p.gain, p.integral_time, p.max_velocity}, c.scene);
+  return std::make_unique<ShearStressServo>(c.shear_stress_servo, c.scene);
 }
 
 std::unique_ptr<Effect> make_pfv(const EffectContext& c) {
-  return std::make_unique<pfv::PfvEffect>(c.config.fluid, c.scene);
+  return std::make_unique<pfv::PfvEffect>(c.fluid, c.scene);
 }
 
 std::unique_ptr<Effect> make_gravity(const EffectContext&) {
@@ -80,14 +74,14 @@ std::vector<std::unique_ptr<Effect>> build_effects(const std::vector<std::string
   std::vector<std::unique_ptr<Effect>> out;
   for (std::size_t k = 0; k < names.size(); ++k) {
     if (std::find(names.begin(), names.begin() + k, names[k]) != names.begin() + k)
-      throw UserError(context.config.file + ": " + key + ": '" + names[k] + "' is listed twice");
+      throw UserError(context.config_file + ": " + key + ": '" + names[k] + "' is listed twice");
     auto it = std::find_if(table.begin(), table.end(),
                            [&](const EffectEntry& e) { return names[k] == e.name; });
     if (it == table.end()) {
       std::string known;
       for (const auto& e : table)
         known += (known.empty() ? "" : ", ") + std::string(e.name);
-      throw UserError(context.config.file + ": " + key + ": unknown effect '" + names[k] +
+      throw UserError(context.config_file + ": " + key + ": unknown effect '" + names[k] +
                       "' (known: " + known + ")");
     }
   }

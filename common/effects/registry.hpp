@@ -2,8 +2,11 @@
 // An effect that a stage does not list is never constructed.
 #pragma once
 
-#include "config/scene_config.hpp"
+#include "dem/linear_coulomb_contact.hpp"
+#include "dem/local_damping.hpp"
+#include "dem/plate_control.hpp"
 #include "effects/effect.hpp"
+#include "pfv/fluid_params.hpp"
 
 #include <memory>
 #include <string>
@@ -11,15 +14,17 @@
 
 namespace gouge {
 
-/// What a factory may read: the whole config plus the values the stage decides.
+/// What the factories read: each effect's parameters as this stage sets them
+/// (effects/stage_context.cpp fills them from the config), not the config itself.
 struct EffectContext {
-  const SceneConfig& config;
   const Scene& scene;
-  double friction_angle_rad = 0; ///< rad, this stage's contact friction
-  double damping = 0;            ///< Cundall λ of this stage
-  double normal_stress = 0;      ///< Pa, σ_n target of the vertical servo
-  double shear_velocity = 0;     ///< m/s, plate_drive
-  double shear_stress = 0;       ///< Pa, shear_stress_servo target
+  std::string config_file;                       ///< for errors
+  ContactLawParams contact_law{};                ///< contacts: [material], φ of this stage
+  LocalDampingParams damping{};                  ///< damping: λ of this stage
+  NormalStressServoParams plate_servo{};         ///< plate_servo: [plate_servo], σ_n target
+  PlateDriveParams plate_drive{};                ///< plate_drive: the shear velocity
+  ShearStressControlParams shear_stress_servo{}; ///< shear_stress_servo: its keys, τ target
+  FluidParams fluid{};                           ///< pfv: [fluid]
 };
 
 struct EffectEntry {

@@ -4,21 +4,30 @@
 
 namespace gouge {
 
+ContactLawParams stage_contact_law(const SceneConfig& cfg, const std::string& stage) {
+  ContactLawParams law = cfg.material;
+  if (stage == "compact") law.friction_angle_rad = cfg.compact.compaction_friction_angle_rad;
+  return law;
+}
+
 EffectContext stage_context(const SceneConfig& cfg, const Scene& scene, const std::string& stage,
                             double tau_ss) {
-  EffectContext c{cfg, scene};
-  c.normal_stress = cfg.compact.normal_stress;
+  EffectContext c{.scene = scene, .config_file = cfg.file};
+  c.contact_law = stage_contact_law(cfg, stage);
+  const PlateServoParams& ps = cfg.plate_servo;
+  c.plate_servo = {cfg.compact.normal_stress, ps.gain, ps.max_velocity, ps.integral_time};
+  const ShearStressServoParams& ss = cfg.shear_stress_servo;
+  c.shear_stress_servo = {0, ss.gain, ss.integral_time, ss.max_velocity};
+  c.fluid = cfg.fluid;
+  c.plate_drive.velocity = 0; // the plate stands unless the stage shears
   if (stage == "compact") {
-    c.friction_angle_rad = cfg.compact.friction_angle_rad;
-    c.damping = cfg.compact.damping;
+    c.damping.coefficient = cfg.compact.damping;
   } else if (stage == "shear") {
-    c.friction_angle_rad = cfg.material.friction_angle_rad;
-    c.damping = cfg.shear.damping;
-    c.shear_velocity = cfg.shear.velocity;
+    c.damping.coefficient = cfg.shear.damping;
+    c.plate_drive.velocity = cfg.shear.velocity;
   } else if (stage == "inject") {
-    c.friction_angle_rad = cfg.material.friction_angle_rad;
-    c.damping = cfg.inject.damping;
-    c.shear_stress = cfg.inject.shear_stress_ratio * tau_ss;
+    c.damping.coefficient = cfg.inject.damping;
+    c.shear_stress_servo.target_stress = cfg.inject.shear_stress_ratio * tau_ss;
   } else {
     throw UserError("no effect context for stage '" + stage + "'");
   }

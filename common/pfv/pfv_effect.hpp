@@ -18,8 +18,8 @@
 // the constructor restores from it when present.
 #pragma once
 
-#include "config/scene_config.hpp"
 #include "effects/effect.hpp"
+#include "pfv/fluid_params.hpp"
 #include "pfv/pore_network.hpp"
 #include "pfv/pore_network_builder.hpp"
 #include "pfv/pressure_solver.hpp"

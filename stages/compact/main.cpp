@@ -30,9 +30,9 @@ int main(int argc, char** argv) {
     Scene& scene = in.scene;
     scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
                                       cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
-    Simulation sim(scene, build_effects(cp.effects, stage_context(cfg, scene, "compact"),
-                                        "[compact] effects"));
-    const double tan_phi = std::tan(cp.friction_angle_rad);
+    const EffectContext context = stage_context(cfg, scene, "compact");
+    Simulation sim(scene, build_effects(cp.effects, context, "[compact] effects"));
+    const double tan_phi = context.contact_law.tan_friction();
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
 

@@ -1,6 +1,8 @@
 // gouge-config: validates a scene config and prints the named sections in a
 // normal form (sorted keys, --set applied). The Makefile stores each stage's
 // sections this way, so a stage reruns only when its own sections change.
+// --reference prints every key's declaration instead (docs/config.md).
+#include "config/key_reference.hpp"
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
 #include "io/stage_cli.hpp"
@@ -16,24 +18,33 @@ using namespace gouge;
 
 int main(int argc, char** argv) {
   std::vector<std::string> sections;
+  bool reference = false;
   StageSpec spec{
       "gouge-config",
       "Validate a scene config; print the named sections in normal form",
-      true,
+      false,
       false,
       false,
       false,
       [&](CLI::App& app) {
         app.add_option("--sections", sections, "sections to print (default: all)")->delimiter(',');
+        app.add_flag("--reference", reference,
+                     "print the reference of every section and key (Markdown) and exit");
       }};
   return run_stage(argc, argv, spec, [&](const StageOptions& o) {
+    if (reference) {
+      std::cout << key_reference();
+      return;
+    }
+    if (o.config.empty()) throw UserError("--config is required (or --reference)");
     load_scene_config(o.config, o.set); // validates everything, or throws a one-line error
+    const auto& known_sections = config_sections();
     for (const auto& name : sections)
-      if (std::find(std::begin(kSectionNames), std::end(kSectionNames), name) ==
-          std::end(kSectionNames)) {
+      if (std::none_of(known_sections.begin(), known_sections.end(),
+                       [&](const ConfigSection& s) { return name == s.name; })) {
         std::string known;
-        for (const char* n : kSectionNames)
-          known += (known.empty() ? "" : ", ") + std::string(n);
+        for (const ConfigSection& s : known_sections)
+          known += (known.empty() ? "" : ", ") + std::string(s.name);
         throw UserError("--sections: '" + name + "' is not a config section (known: " + known +
                         ")");
       }

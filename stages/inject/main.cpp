@@ -117,10 +117,10 @@ int main(int argc, char** argv) {
       st.row_time() = scene.clock.time;
     }
     const std::int64_t start = static_cast<std::int64_t>(st.start_step());
-    Simulation sim(scene, build_effects(ip.effects, stage_context(cfg, scene, "inject", tau_ss),
-                                        "[inject] effects"));
+    const EffectContext context = stage_context(cfg, scene, "inject", tau_ss);
+    Simulation sim(scene, build_effects(ip.effects, context, "[inject] effects"));
     auto* fluid = sim.find<pfv::PfvEffect>();
-    const double tan_phi = std::tan(cfg.material.friction_angle_rad);
+    const double tan_phi = context.contact_law.tan_friction();
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
     auto level_pressure = [&](std::int64_t k) {

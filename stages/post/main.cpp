@@ -13,6 +13,7 @@
 #include "dem/analysis_displacement.hpp"
 #include "dem/analysis_forces.hpp"
 #include "dem/analysis_slice.hpp"
+#include "effects/stage_context.hpp"
 #include "io/pore_pressure_vtu.hpp"
 #include "io/pvd_collection.hpp"
 #include "io/stage_io.hpp"
@@ -76,7 +77,8 @@ int main(int argc, char** argv) {
       if (fs::exists(dir) && fs::equivalent(fs::absolute(in.path).parent_path(), dir))
         throw UserError(o.out + ": --out must not be the inputs' folder");
 
-    const double tan_phi = std::tan(cfg.material.friction_angle_rad);
+    // Sliding is judged with the law of the shear and the injection (the snapshots' stages).
+    const double tan_phi = stage_contact_law(cfg, "inject").tan_friction();
     const std::size_t n = inputs.size();
     std::vector<Slice> slices(n);
     std::vector<std::vector<std::size_t>> slice_particles(n), network(n), sliding(n);

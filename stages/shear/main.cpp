@@ -44,9 +44,9 @@ int main(int argc, char** argv) {
     }
     const double slip0 = start["start"].real[0], gap0 = start["start"].real[1];
 
-    Simulation sim(
-        scene, build_effects(sp.effects, stage_context(cfg, scene, "shear"), "[shear] effects"));
-    const double tan_phi = std::tan(cfg.material.friction_angle_rad);
+    const EffectContext context = stage_context(cfg, scene, "shear");
+    Simulation sim(scene, build_effects(sp.effects, context, "[shear] effects"));
+    const double tan_phi = context.contact_law.tan_friction();
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
 

@@ -1,10 +1,15 @@
 // Config validation: every bad case is a one-line error naming the file and key path.
+#include "config/key_reference.hpp"
 #include "config/scene_config.hpp"
 #include "core/errors.hpp"
 #include "effects/registry.hpp"
+#include "effects/stage_context.hpp"
 
+#include <cmath>
+#include <fstream>
 #include <gtest/gtest.h>
 #include <iterator>
+#include <sstream>
 
 using namespace gouge;
 
@@ -155,4 +160,78 @@ TEST(Config, SampleTooThinForItsCellIsRefused) {
   EXPECT_EQ(e.rfind("scene.toml: [sample] count: is too small for the cell: 2 spheres", 0), 0u)
       << e;
   EXPECT_EQ(error_of("[sample]\ncount = 300\ncell_x = 1e-3\ncell_z = 1e-3\n"), "");
+}
+
+// [compact] friction_angle_rad was renamed compaction_friction_angle_rad (it shared its
+// name with [material]'s, a different angle). The old name is a deprecated alias, so old
+// configs and the configs stored in old checkpoints still load to the same value; both
+// names at once are refused, since the two could disagree.
+TEST(Config, CompactionFrictionKeepsItsOldNameAsAnAlias) {
+  const SceneConfig now = parse_scene_config(
+      std::string(kGood) + "[compact]\ncompaction_friction_angle_rad = 0.1\n", "scene.toml", {});
+  const SceneConfig old = parse_scene_config(
+      std::string(kGood) + "[compact]\nfriction_angle_rad = 0.1\n", "scene.toml", {});
+  EXPECT_EQ(now.compact.compaction_friction_angle_rad, 0.1);
+  EXPECT_EQ(old.compact.compaction_friction_angle_rad, 0.1);
+  EXPECT_EQ(error_of(std::string(kGood) +
+                     "[compact]\nfriction_angle_rad = 0.1\ncompaction_friction_angle_rad = 0.1\n"),
+            "scene.toml: [compact] friction_angle_rad: is the old name of "
+            "compaction_friction_angle_rad; give only compaction_friction_angle_rad");
+  EXPECT_EQ(error_of(std::string(kGood) + "[compact]\nfriction_angle_rad = 2\n"),
+            "scene.toml: [compact] friction_angle_rad: must be >= 0 and < 1.5708 (got 2)");
+}
+
+// The reader and the reference walk the same declarations: a config that gives every
+// declared key its default, as the reference writes it, loads, and reads back exactly
+// those values (the reference prints each number in its shortest round-trip form, so
+// equal text is an equal double). A key the reader did not know would be refused as an
+// unknown key; one it read into another field would change a value.
+TEST(Config, EveryDeclaredKeyReadsBackItsReferenceValue) {
+  SceneConfig defaults;
+  const std::vector<KeyInfo> declared = describe_keys(defaults);
+  std::string text;
+  std::string section;
+  for (const KeyInfo& k : declared) {
+    if (k.section != section) text += "[" + (section = k.section) + "]\n";
+    text += k.key + " = " + k.value + "\n";
+  }
+  SceneConfig loaded = parse_scene_config(text, "all-keys.toml", {});
+  const std::vector<KeyInfo> read = describe_keys(loaded);
+  ASSERT_EQ(read.size(), declared.size());
+  for (std::size_t i = 0; i < read.size(); ++i)
+    EXPECT_EQ(read[i].value, declared[i].value) << read[i].section << "." << read[i].key;
+  EXPECT_GT(declared.size(), 60u); // every section declares its keys
+}
+
+// docs/config.md is the output of gouge-config --reference, regenerated with
+//   build/bin/gouge-config --reference > docs/config.md
+// whenever a declaration changes; a stale copy fails here.
+TEST(Config, DocsConfigIsTheGeneratedReference) {
+  std::ifstream in(std::string(GOUGE_SOURCE_DIR) + "/docs/config.md", std::ios::binary);
+  ASSERT_TRUE(in) << "docs/config.md is missing";
+  std::ostringstream s;
+  s << in.rdbuf();
+  EXPECT_EQ(s.str(), key_reference())
+      << "regenerate: build/bin/gouge-config --reference > docs/config.md";
+}
+
+// Each effect gets its own parameters from the stage, not the config: the contact law's
+// φ is the compaction angle only in compact, the plate stands unless the stage shears,
+// and the shear stress servo's target is the inject ratio times tau_ss.
+TEST(Config, StageContextGivesEachEffectItsParameters) {
+  const SceneConfig c = parse_scene_config(kGood, "scene.toml", {});
+  Scene scene;
+  const EffectContext compact = stage_context(c, scene, "compact");
+  const EffectContext shear = stage_context(c, scene, "shear");
+  const EffectContext inject = stage_context(c, scene, "inject", 2e6);
+  EXPECT_EQ(compact.contact_law.friction_angle_rad, c.compact.compaction_friction_angle_rad);
+  EXPECT_EQ(shear.contact_law.friction_angle_rad, c.material.friction_angle_rad);
+  EXPECT_EQ(inject.contact_law.friction_angle_rad, c.material.friction_angle_rad);
+  EXPECT_EQ(stage_contact_law(c, "shear").tan_friction(), std::tan(c.material.friction_angle_rad));
+  EXPECT_EQ(compact.plate_drive.velocity, 0.0);
+  EXPECT_EQ(shear.plate_drive.velocity, c.shear.velocity);
+  EXPECT_EQ(compact.damping.coefficient, c.compact.damping);
+  EXPECT_EQ(inject.shear_stress_servo.target_stress, c.inject.shear_stress_ratio * 2e6);
+  EXPECT_EQ(shear.plate_servo.target_stress, c.compact.normal_stress);
+  EXPECT_EQ(shear.plate_servo.integral_time, c.plate_servo.integral_time);
 }
