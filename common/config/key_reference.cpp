@@ -15,13 +15,18 @@ std::string show(double v) {
   return std::string(buf, r.ptr);
 }
 
+/// A bound as a reader of the reference would write it (π/2 for the friction angles).
+std::string bound(double v) {
+  return v == M_PI / 2 ? "π/2" : show(v);
+}
+
 std::string accepts(const Range& r) {
   const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
   if (lo && hi)
-    return std::string(r.min_open ? "(" : "[") + show(r.min) + ", " + show(r.max) +
+    return std::string(r.min_open ? "(" : "[") + bound(r.min) + ", " + bound(r.max) +
            (r.max_open ? ")" : "]");
-  if (lo) return (r.min_open ? "> " : "≥ ") + show(r.min);
-  if (hi) return (r.max_open ? "< " : "≤ ") + show(r.max);
+  if (lo) return (r.min_open ? "> " : "≥ ") + bound(r.min);
+  if (hi) return (r.max_open ? "< " : "≤ ") + bound(r.max);
   return "any number";
 }
 

@@ -60,8 +60,8 @@ public:
   /// that name (a deprecated alias), but not under both.
   virtual void renamed(std::string_view old_key) = 0;
   /// A rule between keys, after they are declared: the reader refuses the table with
-  /// "<key>: <message>" when `ok` is false; the reference states `rule`, or the message
-  /// when `rule` is null (a message that names no value).
+  /// "<key>: <message>" when `ok` is false (after its unknown keys); the reference states `rule`,
+  /// or the message when `rule` is null (a message that names no value).
   virtual void check(bool ok, std::string_view key, const std::string& message,
                      const char* rule) = 0;
 };

@@ -137,8 +137,17 @@ public:
   }
   void required() override { required_ = true; }
   void renamed(std::string_view old_key) override { old_key_ = old_key; }
+  /// A broken rule is reported after the unknown keys (a misspelt key is the likelier
+  /// cause of a rule between defaults failing), the first one only.
   void check(bool ok, std::string_view key, const std::string& message, const char*) override {
-    if (!ok) r_.fail(key, message);
+    if (!ok && broken_key_.empty()) {
+      broken_key_ = key;
+      broken_message_ = message;
+    }
+  }
+  /// Throws the first broken rule, if any.
+  void finish_rules() const {
+    if (!broken_key_.empty()) r_.fail(broken_key_, broken_message_);
   }
 
 private:
@@ -163,6 +172,7 @@ private:
   TableReader& r_;
   bool required_ = false;
   std::string old_key_;
+  std::string broken_key_, broken_message_;
 };
 
 /// "section.key=value": the value is read as a TOML value; a bare word is a string.
@@ -224,6 +234,7 @@ SceneConfig parse_scene_config(const std::string& text, const std::string& file,
     TableKeys keys(r);
     s.declare(keys, c);
     r.finish();
+    keys.finish_rules();
   }
   return c;
 }
