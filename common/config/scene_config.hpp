@@ -137,6 +137,15 @@ struct InjectParams { // [inject], gouge-inject
   std::vector<double> snapshot_pressures{5e5};
   std::int64_t checkpoint_every = 0;
   std::int64_t max_steps = 0;
+  // The relaxation before the first pressure level (dem/shear_relaxation.hpp): dry (no
+  // pfv), damped, the shear servo capped at relax_max_velocity, until the interval means
+  // of tau and of the plate velocity settle.
+  std::int64_t relax_max_steps = 100000;
+  double relax_damping = 0.3;
+  double relax_tolerance = 1e-3;
+  double relax_plate_velocity = 1e-4;
+  std::int64_t relax_check_interval = 100;
+  double relax_max_velocity = 0.1;
 };
 
 inline void declare_keys(Keys& k, InjectParams& p) {
@@ -158,7 +167,23 @@ inline void declare_keys(Keys& k, InjectParams& p) {
             "creep snapshots at the end of the levels holding these pressures");
   k.integer("checkpoint_every", p.checkpoint_every, "steps", {0},
             "steps between resumable checkpoints; 0 = none");
-  k.integer("max_steps", p.max_steps, "steps", {0}, "guard; 0 = no limit");
+  k.integer("max_steps", p.max_steps, "steps", {0},
+            "guard on the pressure phase (counted after the relaxation); 0 = no limit");
+  k.integer("relax_max_steps", p.relax_max_steps, "steps", {0},
+            "the relaxation before the first pressure level: at most this many steps (then a "
+            "warning, relaxation_settled = 0, and the pressure steps start anyway); 0 = no "
+            "relaxation");
+  k.number("relax_damping", p.relax_damping, "–", {0, 1, false, true},
+           "Cundall λ while relaxing (the authors' group's value)");
+  k.number("relax_tolerance", p.relax_tolerance, "–", {0, 1, true, true},
+           "the relaxation ends when the mean τ of a check interval is within this fraction of "
+           "the target ...");
+  k.number("relax_plate_velocity", p.relax_plate_velocity, "m/s", Range::positive(),
+           "... and the top plate's mean x velocity over it is below this");
+  k.integer("relax_check_interval", p.relax_check_interval, "steps", {1},
+            "steps per mean of that test");
+  k.number("relax_max_velocity", p.relax_max_velocity, "m/s", Range::positive(),
+           "the shear servo's velocity cap while relaxing (the group's 0.1 m/s)");
 }
 
 struct PostParams { // [post], gouge-post
