@@ -12,6 +12,8 @@ endif()
 # rely on IEEE semantics and a fixed summation order.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -march=x86-64-v2 -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# compile_commands.json, for clang-tidy (make -C pipeline tidy).
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(Eigen3 REQUIRED NO_MODULE)

@@ -28,9 +28,11 @@ PACKAGES := cmake make g++ pkg-config libeigen3-dev libcgal-dev libgmp-dev libmp
             slurm-wlm munge python3-h5py python3-matplotlib python3-numpy
 # Only for the YADE side-by-side benchmarks.
 BENCH_PACKAGES := yade python3-h5py
+# Only for `make tidy`.
+TIDY_PACKAGES := clang-tidy
 
-.PHONY: all deps bench-deps build test generate compact shear inject post clean-run bench-yade study \
-        sweep
+.PHONY: all deps bench-deps build test tidy generate compact shear inject post clean-run bench-yade \
+        study sweep
 all: post
 
 deps:
@@ -52,6 +54,15 @@ build: deps
 
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$$(nproc) --timeout 900
+
+# clang-tidy with the checks of .clang-tidy over every file the build compiles; any
+# finding fails. Clang refuses two GCC-only tuning flags of the direct contact path,
+# so the compile database it reads is the build's without them.
+tidy: build
+	@$(MAKE) --no-print-directory deps PACKAGES="$(TIDY_PACKAGES)"
+	@mkdir -p $(BUILD)/tidy && sed 's/ -mno-avx256-split-unaligned-\(load\|store\)//g' \
+	  $(BUILD)/compile_commands.json > $(BUILD)/tidy/compile_commands.json
+	@run-clang-tidy -quiet -p $(BUILD)/tidy -j$$(nproc) '$(ROOT)/(common|stages|tests|bench)/'
 
 # --- stamps: one file per stage holding its config sections in normal form, rewritten
 # only when they change, so an edit to [inject] does not rerun shear. They are refreshed

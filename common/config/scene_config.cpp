@@ -222,12 +222,11 @@ SceneConfig parse_scene_config(const std::string& text, const std::string& file,
 
   const auto& sections = config_sections();
   for (const auto& [k, v] : root) {
+    const std::string name(k.str()); // clang before 16 cannot capture a structured binding
     const bool known = std::any_of(sections.begin(), sections.end(),
-                                   [&](const ConfigSection& s) { return k.str() == s.name; });
-    if (!known) throw UserError(file + ": [" + std::string(k.str()) + "]: unknown section");
-    if (!v.is_table())
-      throw UserError(file + ": " + std::string(k.str()) + ": must be a table ([" +
-                      std::string(k.str()) + "])");
+                                   [&](const ConfigSection& s) { return name == s.name; });
+    if (!known) throw UserError(file + ": [" + name + "]: unknown section");
+    if (!v.is_table()) throw UserError(file + ": " + name + ": must be a table ([" + name + "])");
   }
   for (const ConfigSection& s : sections) {
     TableReader r(root.get_as<toml::table>(s.name), file, s.name);
