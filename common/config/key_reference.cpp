@@ -63,6 +63,13 @@ public:
               const char* doc) override {
     add(key, "–", quoted(v ? on : off), quoted(off) + " or " + quoted(on), doc);
   }
+  void word(std::string_view key, std::string& v, const std::vector<std::string>& words,
+            const char* doc) override {
+    std::string list;
+    for (std::size_t i = 0; i < words.size(); ++i)
+      list += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + quoted(words[i]);
+    add(key, "–", quoted(v), list, doc);
+  }
   void numbers(std::string_view key, std::vector<double>& v, const char* unit, Range range,
                const char* doc) override {
     std::string list;

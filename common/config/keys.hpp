@@ -48,6 +48,9 @@ public:
   /// One of two words, held as a bool: `off` is false, `on` is true.
   virtual void choice(std::string_view key, bool& value, const char* off, const char* on,
                       const char* doc) = 0;
+  /// One of a few words, held as the word.
+  virtual void word(std::string_view key, std::string& value, const std::vector<std::string>& words,
+                    const char* doc) = 0;
   virtual void numbers(std::string_view key, std::vector<double>& values, const char* unit,
                        Range range, const char* doc) = 0;
   /// A stage's effects list: names of effects/registry.cpp (kEffectNames), each once, and

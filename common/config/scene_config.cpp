@@ -82,6 +82,14 @@ const std::vector<ConfigSection>& config_sections() {
 
 namespace {
 
+/// "a" or "b"; "a", "b" or "c".
+std::string one_of(const std::vector<std::string>& words) {
+  std::string s;
+  for (std::size_t i = 0; i < words.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + ("\"" + words[i] + "\"");
+  return s;
+}
+
 /// Walks a section's declarations over its TOML table: each field takes the table's
 /// value, checked against its declaration, or keeps its default.
 class TableKeys final : public Keys {
@@ -108,6 +116,14 @@ public:
     if (word != off && word != on)
       r_.fail(name, "must be \"" + std::string(off) + "\" or \"" + on + "\", not \"" + word + "\"");
     v = word == on;
+  }
+  void word(std::string_view key, std::string& v, const std::vector<std::string>& words,
+            const char*) override {
+    const std::string name = given_name(key);
+    const std::string w = r_.string(name, v);
+    if (std::find(words.begin(), words.end(), w) == words.end())
+      r_.fail(name, "must be " + one_of(words) + ", not \"" + w + "\"");
+    v = w;
   }
   void numbers(std::string_view key, std::vector<double>& v, const char*, Range range,
                const char*) override {

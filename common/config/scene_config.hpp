@@ -137,6 +137,7 @@ struct InjectParams { // [inject], gouge-inject
   std::vector<double> snapshot_pressures{5e5};
   std::int64_t checkpoint_every = 0;
   std::int64_t max_steps = 0;
+  std::string fluid_model = "pfv";
   // The relaxation before the first pressure level (dem/shear_relaxation.hpp): dry (no
   // pfv), damped, the shear servo capped at relax_max_velocity, until the interval means
   // of tau and of the plate velocity settle.
@@ -169,6 +170,9 @@ inline void declare_keys(Keys& k, InjectParams& p) {
             "steps between resumable checkpoints; 0 = none");
   k.integer("max_steps", p.max_steps, "steps", {0},
             "guard on the pressure phase (counted after the relaxation); 0 = no limit");
+  k.word("fluid_model", p.fluid_model, {"pfv", "drained"},
+         "\"pfv\": the pore fluid (DEM-PFV); \"drained\": its drained limit, no fluid and the "
+         "normal servo holding σ_n − P on the contacts (\"pfv\" is then left out of effects)");
   k.integer("relax_max_steps", p.relax_max_steps, "steps", {0},
             "the relaxation before the first pressure level: at most this many steps (then a "
             "warning, relaxation_settled = 0, and the pressure steps start anyway); 0 = no "

@@ -15,6 +15,7 @@ struct FluidParams {
   double air_bulk_modulus = 1.0e5;
   std::int64_t remesh_interval = 1000;
   double remesh_strain_tolerance = 0.05;
+  std::int64_t remesh_lag = 0;
   std::int64_t solve_interval = 1;
   double min_fluid_fraction = 0.01;
   bool viscous_shear = false;
@@ -40,6 +41,10 @@ inline void declare_keys(Keys& k, FluidParams& p) {
   k.integer("remesh_interval", p.remesh_interval, "steps", {1}, "steps between pore-mesh rebuilds");
   k.number("remesh_strain_tolerance", p.remesh_strain_tolerance, "–", Range::positive(),
            "remesh early when a cell's volume changed by this fraction");
+  k.integer("remesh_lag", p.remesh_lag, "steps", {0},
+            "steps from a remesh trigger (the snapshot the new mesh is built from) to the switch "
+            "to the new mesh; above 0 the mesh and its factor are built on a second thread "
+            "meanwhile; 0 = build and switch at the trigger");
   k.integer("solve_interval", p.solve_interval, "steps", {1},
             "DEM steps per fluid step (sub-cycling)");
   k.number("min_fluid_fraction", p.min_fluid_fraction, "–", {0, 1, true, true},

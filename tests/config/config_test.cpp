@@ -102,6 +102,16 @@ TEST(Config, SolvePrecisionIsDoubleOrMixed) {
             std::string::npos);
 }
 
+// [fluid] remesh_lag is a step count: 0 (the synchronous remesh) by default,
+// any count >= 0 taken, a negative one refused naming the file and the key.
+TEST(Config, RemeshLagIsANonNegativeStepCount) {
+  EXPECT_EQ(parse_scene_config(kGood, "scene.toml", {}).fluid.remesh_lag, 0);
+  EXPECT_EQ(parse_scene_config(kGood, "scene.toml", {"fluid.remesh_lag=40"}).fluid.remesh_lag, 40);
+  EXPECT_NE(error_of(kGood, {"fluid.remesh_lag=-1"}).find("scene.toml: [fluid] remesh_lag"),
+            std::string::npos)
+      << error_of(kGood, {"fluid.remesh_lag=-1"});
+}
+
 // YADE's conductance clamp is off unless asked for by name, with YADE's ratios by
 // default; a wrong name, a negative ratio or an upper ratio below the lower one is
 // refused with the file, section and key.
@@ -144,6 +154,16 @@ TEST(Config, InjectRelaxationKeys) {
               std::string::npos)
         << bad << ": " << error_of(kGood, {bad});
   }
+}
+
+TEST(Config, InjectFluidModelIsPfvOrDrained) {
+  EXPECT_EQ(parse_scene_config(kGood, "scene.toml", {}).inject.fluid_model, "pfv");
+  EXPECT_EQ(
+      parse_scene_config(kGood, "scene.toml", {"inject.fluid_model=drained"}).inject.fluid_model,
+      "drained");
+  EXPECT_EQ(error_of(kGood, {"inject.fluid_model=undrained"}),
+            "scene.toml: [inject] fluid_model: must be \"pfv\" or \"drained\", not "
+            "\"undrained\"");
 }
 
 // Effects lists are checked when the config is read (gouge-config and gouge-generate refuse a
