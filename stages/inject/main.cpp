@@ -177,7 +177,8 @@ int main(int argc, char** argv) {
     // contacts carry sigma_n - P (a uniform pressure puts no net force on a grain).
     const bool drained = ip.fluid_model == "drained";
     NormalStressServo* normal_servo = nullptr;
-    const double tan_phi = std::tan(cfg.material.friction_angle_rad);
+    const EffectContext context = stage_context(cfg, scene, "inject", tau_ss);
+    const double tan_phi = context.contact_law.tan_friction();
     const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
                                                               : 3 * cfg.sample.diameter_max;
     // No pressure before the pressure phase (the relaxation's rows report 0).
@@ -293,9 +294,10 @@ int main(int argc, char** argv) {
       SceneConfig relax_cfg = cfg;
       relax_cfg.shear_stress_servo.max_velocity =
           std::min(cfg.shear_stress_servo.max_velocity, ip.relax_max_velocity);
-      EffectContext context = stage_context(relax_cfg, scene, "inject", tau_ss);
-      context.damping = ip.relax_damping;
-      Simulation relax(scene, build_effects(relaxation_effects(ip), context, "[inject] effects"));
+      EffectContext relax_context = stage_context(relax_cfg, scene, "inject", tau_ss);
+      relax_context.damping.coefficient = ip.relax_damping;
+      Simulation relax(scene,
+                       build_effects(relaxation_effects(ip), relax_context, "[inject] effects"));
       const double target = ip.shear_stress_ratio * tau_ss;
       ShearRelaxation settling(scene, {target, ip.relax_tolerance, ip.relax_plate_velocity});
       ShearRelaxationInterval last;
@@ -332,9 +334,8 @@ int main(int argc, char** argv) {
       begin_pressure_phase();
     }
     start = static_cast<std::int64_t>(st.start_step());
-    sim.emplace(scene,
-                build_effects(drained ? without(ip.effects, {"pfv"}) : ip.effects,
-                              stage_context(cfg, scene, "inject", tau_ss), "[inject] effects"));
+    sim.emplace(scene, build_effects(drained ? without(ip.effects, {"pfv"}) : ip.effects, context,
+                                     "[inject] effects"));
     fluid = sim->find<pfv::PfvEffect>();
     normal_servo = sim->find<NormalStressServo>();
     if (drained && !normal_servo)
