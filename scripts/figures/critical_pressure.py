@@ -67,8 +67,7 @@ def instance(folder):
     inj = cfg.get("inject", {})
     r = float(inj.get("shear_stress_ratio", 0.8))
     sigma_t = float(cfg.get("compact", {}).get("normal_stress", 5e6))
-    relaxing = s["relaxing"] if s.has("relaxing") else np.zeros(len(s["time"]))
-    start = int(np.nonzero(relaxing)[0][-1]) if relaxing.any() else 0
+    start = s.pressure_start_row()
     ph = slice(start + 1, None)  # the pressure phase's rows
     sigma = s["normal_stress"][ph]
     tau_t = float(a["shear_stress_target"])

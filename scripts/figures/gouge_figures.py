@@ -108,6 +108,13 @@ class Series:
         for n in names:
             self[n]
 
+    def pressure_start_row(self):
+        """gouge-inject's CSV: the row where the pressure steps start, the relaxation's last
+        row (column 'relaxing'), or 0 when the CSV has no relaxation."""
+        if not self.has("relaxing") or not self["relaxing"].any():
+            return 0
+        return int(np.nonzero(self["relaxing"])[0][-1])
+
 
 # --- checkpoints -----------------------------------------------------------------
 

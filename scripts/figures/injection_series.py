@@ -31,8 +31,7 @@ def main():
     marks = [gf.Checkpoint(path, stage="inject") for path in args.snapshots]
     # The pressure steps start at the relaxation's last row (a "relaxing" column, newer
     # CSVs) or at the first row; the relaxation is drawn at negative times, shaded.
-    relaxing = s["relaxing"] if s.has("relaxing") else np.zeros(len(s["time"]))
-    start = int(np.nonzero(relaxing)[0][-1]) if relaxing.any() else 0
+    start = s.pressure_start_row()
     t0 = s["time"][start]
     t = (s["time"] - t0) * 1e3  # ms
 

@@ -47,8 +47,7 @@ def main():
         ck = gf.Checkpoint(h5, stage="inject")
         tau_t = target(h5, "shear_stress_target")
         sigma_t = float(ck.setting("compact", "normal_stress", 5e6))
-        relaxing = s["relaxing"] if s.has("relaxing") else np.zeros(len(s["time"]))
-        start = int(np.nonzero(relaxing)[0][-1]) if relaxing.any() else 0
+        start = s.pressure_start_row()
         t = (s["time"] - s["time"][start]) * 1e3  # ms
         steps = float(ck.setting("inject", "steps_per_pressure_step", 3000))
         level_ms = steps * (s["time"][-1] - s["time"][0]) / max(s["step"][-1] - s["step"][0], 1)

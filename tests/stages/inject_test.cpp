@@ -14,6 +14,15 @@ using namespace gouge::testing;
 
 namespace {
 const std::string kConfig = source_path("configs/test_small.toml");
+
+/// The row where the pressure steps start: the relaxation's last row (0 without one).
+std::size_t pressure_start_row(const SeriesTable& t) {
+  const int relaxing = t.find("relaxing");
+  std::size_t last = 0;
+  for (std::size_t k = 0; relaxing >= 0 && k < t.rows(); ++k)
+    if (t.columns[relaxing][k] != 0) last = k;
+  return last;
+}
 } // namespace
 
 // Same input and config: identical checkpoints with 1 and 2 threads, across a
@@ -62,12 +71,8 @@ TEST(Inject, RowsReportThePressureTheStateWasComputedUnder) {
   ASSERT_GE(step, 0);
   ASSERT_GE(imposed, 0);
   ASSERT_GE(mean, 0);
-  // The pressure phase starts at the relaxation's last row.
-  const int relaxing = t->find("relaxing");
-  ASSERT_GE(relaxing, 0);
-  std::size_t first = 0;
-  for (std::size_t k = 0; k < t->rows(); ++k)
-    if (t->columns[relaxing][k] != 0) first = k;
+  ASSERT_GE(t->find("relaxing"), 0);
+  const std::size_t first = pressure_start_row(*t);
   ASSERT_GE(t->rows(), first + 6);
   const double start = t->columns[step][first];
   for (std::size_t k = first + 1; k < t->rows(); ++k) {
@@ -104,12 +109,11 @@ TEST(Inject, RelaxationEndsWhenTauAndThePlateSettle) {
   ASSERT_TRUE(t.has_value());
   const int step = t->find("step"), relaxing = t->find("relaxing"), tau = t->find("shear_stress"),
             v = t->find("slip_velocity"), imposed = t->find("imposed_pressure");
-  std::size_t last = 0;
-  for (std::size_t k = 0; k < t->rows(); ++k)
-    if (t->columns[relaxing][k] != 0) {
-      last = k;
-      EXPECT_EQ(t->columns[imposed][k], 0.0) << "row " << k;
-    }
+  const std::size_t last = pressure_start_row(*t);
+  for (std::size_t k = 0; k <= last; ++k) {
+    EXPECT_NE(t->columns[relaxing][k], 0.0) << "row " << k << " of the relaxation";
+    EXPECT_EQ(t->columns[imposed][k], 0.0) << "row " << k;
+  }
   ASSERT_GT(last, 2u) << "the shear's steady state is not already relaxed";
   auto settled = [&](std::size_t k) {
     return std::abs(t->columns[tau][k] / target - 1) <= 1e-3 * (1 + 1e-9) &&
@@ -146,12 +150,10 @@ TEST(Inject, DrainedLimitHoldsSigmaNMinusPOnTheContacts) {
   EXPECT_EQ(scene.state.count("fluid"), 0u) << "the drained run has no fluid";
   const auto t = read_series_csv((c.dir / "inject.csv").string());
   ASSERT_TRUE(t.has_value());
-  const int step = t->find("step"), relaxing = t->find("relaxing"),
-            imposed = t->find("imposed_pressure"), mean = t->find("mean_pore_pressure"),
-            total = t->find("normal_stress"), effective = t->find("effective_normal_stress");
-  std::size_t first = 0;
-  for (std::size_t k = 0; k < t->rows(); ++k)
-    if (t->columns[relaxing][k] != 0) first = k;
+  const int step = t->find("step"), imposed = t->find("imposed_pressure"),
+            mean = t->find("mean_pore_pressure"), total = t->find("normal_stress"),
+            effective = t->find("effective_normal_stress");
+  const std::size_t first = pressure_start_row(*t);
   const double sigma_n = 5e6;
   int checked = 0;
   for (std::size_t k = first + 1; k < t->rows(); ++k) {
