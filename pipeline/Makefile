@@ -131,12 +131,22 @@ $(BIN)/%: | build ;
 # checkpoints (made first if needed); the table and figures go to STUDY_OUT, the runs to
 # $(RUN)/study. Demo size: about half an hour on one core. Paper size:
 #   make -C pipeline study CONFIG=configs/paper.toml STUDY_OUT=docs/study-paper
+# STUDY_SEEDS="2 3" adds replicate shears of the scene with those [sample] seeds (made in
+# $(RUN)-seed2/ ...): every injection run is repeated on each, and each error is set
+# against the reference's scatter between the seeds.
 STUDY_OUT   ?= $(ROOT)/docs/study
 STUDY_FLAGS ?=
-study: $(RUN)/shear.h5 $(BIN)/gouge-study
+STUDY_SEEDS ?=
+STUDY_REPLICATES := $(foreach n,$(STUDY_SEEDS),$(RUN)-seed$(n)/shear.h5)
+study: $(RUN)/shear.h5 $(STUDY_REPLICATES) $(BIN)/gouge-study
 	$(BIN)/gouge-study $(FLAGS) --compact $(RUN)/compact.h5 --shear $(RUN)/shear.h5 \
-	  --work $(RUN)/study --out $(call root_path,$(STUDY_OUT)) $(STUDY_FLAGS)
+	  $(STUDY_REPLICATES) --work $(RUN)/study --out $(call root_path,$(STUDY_OUT)) $(STUDY_FLAGS)
 	$(PYTHON) $(FIG)/study.py $(call root_path,$(STUDY_OUT))/study.csv
+
+# A replicate's chain is this Makefile's own, in its folder, with its seed set.
+.PHONY: replicate-always
+$(RUN)-seed%/shear.h5: replicate-always | build
+	$(MAKE) --no-print-directory shear RUN=$(RUN)-seed$* SET="$(SET) sample.seed=$*"
 
 clean-run:
 	rm -rf $(RUN)

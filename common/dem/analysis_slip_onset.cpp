@@ -55,24 +55,28 @@ SlipOnset slip_at_threshold(const InjectionRows& rows, double velocity) {
 
 SlipOnset slip_onset(const InjectionRows& rows, double factor) {
   SlipOnset o;
-  std::vector<double> level_medians, level;
+  std::vector<double> level_means;
+  double level_slip = 0, level_time = 0; // of the level in progress
   double level_pressure = NAN;
-  for (std::size_t r = 0; r < rows.time.size(); ++r) {
+  for (std::size_t r = 1; r < rows.time.size(); ++r) {
     if (!armed(rows, r)) continue;
     if (rows.imposed_pressure[r] != level_pressure) { // a new level: the last one is complete
-      if (!level.empty()) level_medians.push_back(median(level));
-      level.clear();
+      if (level_time > 0) level_means.push_back(level_slip / level_time);
+      level_slip = level_time = 0;
       level_pressure = rows.imposed_pressure[r];
     }
-    if (!level_medians.empty()) {
-      const double creep = median(level_medians);
+    if (!level_means.empty()) {
+      const double creep = median(level_means);
       if (creep > 0 && rows.slip_velocity[r] > factor * creep) {
         locate(rows, r, factor * creep, o);
         o.creep_velocity = creep;
         return o;
       }
     }
-    level.push_back(rows.slip_velocity[r]);
+    // A row's velocity is its mean over its interval: the level's slip is their sum.
+    const double interval = rows.time[r] - rows.time[r - 1];
+    level_slip += rows.slip_velocity[r] * interval;
+    level_time += interval;
   }
   return o;
 }

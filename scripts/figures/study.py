@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """gouge-study's figures from its study.csv: for each knob, each error against the run's
-wall time, points labelled with the knob value (the reference run in orange). Writes
-<knob>.png into --out (by default the CSV's folder, where study.md links them).
+wall time, points labelled with the knob value (the reference run in orange). With
+replicate shears (gouge-study --shear A B ...) each point is the mean over the replicates,
+and the reference's standard deviation between them (<observable>_seed_sd) is drawn as a
+dashed line: the chaotic scatter an error has to stand out from. Writes <knob>.png into
+--out (by default the CSV's folder, where study.md links them).
 
 The errors are the observables named *_error, in the unit study.md shows them in
 (column value_shown); AXIS_LABELS in this script gives each its label and unit.
@@ -15,7 +18,8 @@ import matplotlib.pyplot as plt
 AXIS_LABELS = {
     "friction_error": "friction error |mu - mu_ref| [1]",
     "porosity_error": "porosity error [1]",
-    "critical_pressure_error": "critical pressure error [kPa]",
+    "critical_pressure_error": "trigger pressure error [kPa]",
+    "onset_pore_pressure_error": "onset pore pressure error [kPa]",
     "pressure_history_error": "mean pore pressure error [kPa]",
 }
 COLUMNS = ("knob", "value", "reference", "wall_seconds", "observable", "value_shown")
@@ -30,8 +34,15 @@ def read_study(path):
     for c in COLUMNS:
         if c not in rows[0]:
             raise gf.FigureError(f"{path}: no column '{c}'")
-    knobs = {}
+    knobs, scatter = {}, {}
     for r in rows:
+        if r["observable"].endswith("_seed_sd") and r["reference"] == "1":
+            try:
+                sd = float(r["value_shown"])
+            except ValueError:
+                continue
+            base = r["observable"][: -len("_seed_sd")]
+            scatter.setdefault(r["knob"], {})[base + "_error"] = sd
         if not r["observable"].endswith("_error"):
             continue
         try:
@@ -41,7 +52,7 @@ def read_study(path):
             continue  # '—': not measured
         knobs.setdefault(r["knob"], {}).setdefault(r["observable"], []).append(
             (wall, shown, r["value"], r["reference"] == "1"))
-    return knobs
+    return knobs, scatter
 
 
 def main():
@@ -50,7 +61,7 @@ def main():
     p.add_argument("--out", help="folder for the PNGs (default: the CSV's folder)")
     p.add_argument("--quiet", action="store_true", help="no line per file written")
     args = p.parse_args()
-    knobs = read_study(args.csv)
+    knobs, scatter = read_study(args.csv)
     out = args.out or os.path.dirname(os.path.abspath(args.csv))
     for knob, errors in knobs.items():
         path = gf.output_path(out, f"{knob}.png")
@@ -65,6 +76,13 @@ def main():
                             textcoords="offset points", fontsize=8)
             ax.set_ylabel(AXIS_LABELS.get(key, key), fontsize=9)
             top = max(shown for _, shown, _, _ in points)
+            sd = scatter.get(knob, {}).get(key)
+            if sd is not None:
+                ax.axhline(sd, ls="--", color="tab:gray", lw=1)
+                ax.annotate("sd of the reference between seeds", (0, sd), xytext=(4, 3),
+                            textcoords="offset points", fontsize=8, color="tab:gray",
+                            xycoords=("axes fraction", "data"))
+                top = max(top, sd)
             ax.set_ylim(0, 1.25 * top if top > 0 else 1)
             ax.grid(alpha=0.3)
         wall_max = max(w for points in errors.values() for w, _, _, _ in points)

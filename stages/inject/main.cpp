@@ -105,7 +105,7 @@ void record_slip_onset(const TimeSeries& series, CheckpointInfo& info) {
   const SlipOnset o = slip_onset(rows, kOnsetFactor);
   info.labels["onset_definition"] =
       "slip velocity above " + std::to_string(int(kOnsetFactor)) +
-      " x the creep velocity (median of the completed levels' median row velocities), log v "
+      " x the creep velocity (median of the completed levels' mean slip velocities), log v "
       "interpolated between rows; pressures at that time";
   if (!o.found) return;
   info.results["onset_pore_pressure"] = o.mean_pore_pressure;

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <set>
 
 using namespace gouge;
@@ -80,6 +81,70 @@ std::pair<double, double> creep_medians(const std::vector<std::vector<double>>& 
   return {median(spread), median(energy)};
 }
 
+/// The run folder's suffix of replicate `rep` of `count` ("" with one replicate, so a
+/// one-shear study keeps its folders' names).
+std::string replicate_suffix(std::size_t rep, std::size_t count) {
+  return count > 1 ? "-seed" + std::to_string(rep + 1) : "";
+}
+
+/// One row for one value from its runs on each replicate shear: every observable's mean
+/// over the replicates that produced it (an onset or a rupture not reached is left out),
+/// the mean wall time and steps of one run, and for each of `scattered` its standard
+/// deviation over the replicates as <key>_seed_sd (with two or more).
+RunResult mean_over_replicates(const std::vector<RunResult>& runs,
+                               const std::vector<std::string>& scattered) {
+  RunResult m;
+  m.knob = runs.front().knob;
+  m.value = runs.front().value;
+  m.reference = runs.front().reference;
+  std::map<std::string, std::vector<double>> values;
+  for (const auto& r : runs) {
+    m.wall_seconds += r.wall_seconds / double(runs.size());
+    m.steps += r.steps;
+    for (const auto& [key, v] : r.observables)
+      if (std::isfinite(v))
+        values[key].push_back(v);
+      else
+        values[key];
+  }
+  m.steps /= std::int64_t(runs.size());
+  for (const auto& [key, v] : values) {
+    double sum = 0;
+    for (double x : v)
+      sum += x;
+    const double mean = v.empty() ? NAN : sum / double(v.size());
+    m.observables[key] = mean;
+    if (std::find(scattered.begin(), scattered.end(), key) == scattered.end() || runs.size() < 2)
+      continue;
+    double ss = 0;
+    for (double x : v)
+      ss += (x - mean) * (x - mean);
+    m.observables[key + "_seed_sd"] = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : NAN;
+  }
+  return m;
+}
+
+/// With replicate shears, a sentence comparing the knob's largest onset error with the
+/// scatter of the reference's onset between the seeds.
+std::string replicates_sentence(const KnobReport& k, std::size_t count) {
+  if (count < 2) return "";
+  double sd = NAN, worst = NAN;
+  for (const auto& r : k.runs) {
+    const auto sd_it = r.observables.find("onset_pore_pressure_seed_sd");
+    const auto error_it = r.observables.find("onset_pore_pressure_error");
+    if (r.reference && sd_it != r.observables.end()) sd = sd_it->second;
+    if (!r.reference && error_it != r.observables.end() && std::isfinite(error_it->second))
+      worst = std::isnan(worst) ? error_it->second : std::max(worst, error_it->second);
+  }
+  const auto kpa = [](double pa) {
+    return std::isfinite(pa) ? shown(std::round(pa / 100) / 10) : std::string("—");
+  };
+  return " Over " + std::to_string(count) + " replicate shears the reference's onset pore " +
+         "pressure has a standard deviation of " + kpa(sd) +
+         " kPa between seeds; the largest mean onset error of the other values is " + kpa(worst) +
+         " kPa.";
+}
+
 /// One sentence from the runs: the cost and the error of the default against the reference.
 std::string summary(const KnobReport& k, const std::string& default_value,
                     const std::string& what) {
@@ -106,7 +171,8 @@ std::string summary(const KnobReport& k, const std::string& default_value,
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string compact, shear, work = "runs/study";
+  std::string compact, work = "runs/study";
+  std::vector<std::string> shears;
   std::vector<std::string> knobs = {"step_factor",    "remesh_interval", "remesh_strain_tolerance",
                                     "solve_interval", "solve_precision", "sample_size"};
   std::vector<std::int64_t> sizes;
@@ -123,9 +189,11 @@ int main(int argc, char** argv) {
                  [&](CLI::App& app) {
                    app.add_option("--compact", compact,
                                   "compacted checkpoint of the study scene (time-step sweep)");
-                   app.add_option(
-                       "--shear", shear,
-                       "steady-state shear checkpoint (remesh, sub-cycling and precision sweeps)");
+                   app.add_option("--shear", shears,
+                                  "steady-state shear checkpoint(s) of the remesh, sub-cycling "
+                                  "and precision sweeps; several (the scene sheared from other "
+                                  "seeds) run every value on each, to set each error against "
+                                  "the scatter between seeds");
                    app.add_option("--work", work, "folder for the runs (default runs/study)");
                    app.add_option("--knobs", knobs,
                                   "knobs to sweep (default all: step_factor remesh_interval "
@@ -156,7 +224,9 @@ int main(int argc, char** argv) {
     const bool needs_shear = wants("remesh_interval") || wants("remesh_strain_tolerance") ||
                              wants("solve_interval") || wants("solve_precision");
     if (needs_compact) require_input_file("--compact", compact);
-    if (needs_shear) require_input_file("--shear", shear);
+    if (needs_shear && shears.empty()) require_input_file("--shear", "");
+    for (const auto& shear : shears)
+      require_input_file("--shear", shear);
     std::filesystem::create_directories(o.out);
     StudySetup s{std::filesystem::path(argv[0]).parent_path().string(), o.config, work,
                  o.threads > 0 ? o.threads : 1, o.quiet};
@@ -187,45 +257,66 @@ int main(int argc, char** argv) {
       reports.push_back(k);
     }
 
-    // The injection sweeps share one reference per knob; the pressure rises by
-    // [inject] pressure_step every steps_per_level steps up to the rupture.
+    // The injection sweeps share one reference per knob and replicate shear; the pressure
+    // rises by [inject] pressure_step every steps_per_level steps up to the rupture. Each
+    // value runs on every replicate shear (the same scene sheared from other seeds): its
+    // errors are against that replicate's reference, and the table shows their means over
+    // the replicates beside the scatter of the reference itself between them, the chaotic
+    // variation an error has to stand out from.
     auto inject_sweep = [&](const std::string& knob, const std::string& key,
                             const std::vector<std::string>& values, const std::string& reference,
                             const std::vector<std::string>& fixed, const std::string& what,
                             const std::string& default_value) {
       KnobReport k{knob, "", {}, {}, {}};
-      std::vector<std::vector<std::vector<double>>> histories;
-      for (const auto& v : values) {
-        auto sets = base_sets;
-        sets.insert(sets.end(), fixed.begin(), fixed.end());
-        sets.push_back("inject.steps_per_pressure_step=" + std::to_string(steps_per_level));
-        sets.push_back(key + "=" + v);
-        histories.emplace_back();
-        RunResult r = inject_to_rupture(s, knob, v, shear, sets, &histories.back());
-        r.reference = v == reference;
-        k.runs.push_back(r);
+      const auto ref =
+          std::size_t(std::find(values.begin(), values.end(), reference) - values.begin());
+      std::vector<std::vector<RunResult>> by_value(values.size());
+      for (std::size_t rep = 0; rep < shears.size(); ++rep) {
+        std::vector<RunResult> runs;
+        std::vector<std::vector<std::vector<double>>> histories;
+        for (const auto& v : values) {
+          auto sets = base_sets;
+          sets.insert(sets.end(), fixed.begin(), fixed.end());
+          sets.push_back("inject.steps_per_pressure_step=" + std::to_string(steps_per_level));
+          sets.push_back(key + "=" + v);
+          histories.emplace_back();
+          RunResult r = inject_to_rupture(s, knob, v, shears[rep], sets, &histories.back(),
+                                          replicate_suffix(rep, shears.size()));
+          r.reference = v == reference;
+          runs.push_back(r);
+        }
+        add_errors(runs, {"critical_pressure", "onset_pore_pressure"});
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+          runs[i].observables["pressure_history_error"] = pressure_history_error(
+              histories[i], histories[ref], runs[i].observables["critical_pressure"],
+              runs[ref].observables["critical_pressure"]);
+          const auto [spread, energy] =
+              creep_medians(histories[i], runs[i].observables["critical_pressure"]);
+          runs[i].observables["creep_pressure_spread"] = spread;
+          runs[i].observables["creep_kinetic_energy"] = energy;
+          by_value[i].push_back(runs[i]);
+        }
       }
-      add_errors(k.runs, {"critical_pressure"});
-      const auto ref = std::find(values.begin(), values.end(), reference) - values.begin();
-      for (std::size_t i = 0; i < k.runs.size(); ++i)
-        k.runs[i].observables["pressure_history_error"] = pressure_history_error(
-            histories[i], histories[std::size_t(ref)], k.runs[i].observables["critical_pressure"],
-            k.runs[std::size_t(ref)].observables["critical_pressure"]);
-      for (std::size_t i = 0; i < k.runs.size(); ++i) {
-        const auto [spread, energy] =
-            creep_medians(histories[i], k.runs[i].observables["critical_pressure"]);
-        k.runs[i].observables["creep_pressure_spread"] = spread;
-        k.runs[i].observables["creep_kinetic_energy"] = energy;
-      }
-      k.columns = {{"critical_pressure", "critical pressure [kPa]", 1e-3},
-                   {"critical_pressure_error", "critical pressure error [kPa]", 1e-3},
+      for (const auto& replicates : by_value)
+        k.runs.push_back(
+            mean_over_replicates(replicates, {"onset_pore_pressure", "critical_pressure"}));
+      k.columns = {{"onset_pore_pressure", "onset pore pressure [kPa]", 1e-3},
+                   {"onset_pore_pressure_error", "onset error [kPa]", 1e-3},
+                   {"critical_pressure", "trigger pressure [kPa]", 1e-3},
+                   {"critical_pressure_error", "trigger pressure error [kPa]", 1e-3},
                    {"pressure_history_error", "mean pore pressure error [kPa]", 1e-3},
                    {"creep_pressure_spread", "creep pore pressure spread [kPa]", 1e-3},
                    {"creep_kinetic_energy", "creep kinetic energy [µJ]", 1e6},
                    {"fluid_solve_seconds", "fluid solve time [s]", 1}};
-      k.errors = {{"critical_pressure_error", "critical pressure error [kPa]", 1e-3},
+      if (shears.size() > 1) {
+        k.columns.insert(k.columns.begin() + 1,
+                         {"onset_pore_pressure_seed_sd", "onset sd over seeds [kPa]", 1e-3});
+        k.columns.insert(k.columns.begin() + 4,
+                         {"critical_pressure_seed_sd", "trigger sd over seeds [kPa]", 1e-3});
+      }
+      k.errors = {{"onset_pore_pressure_error", "onset error [kPa]", 1e-3},
                   {"pressure_history_error", "mean pore pressure error [kPa]", 1e-3}};
-      k.summary = summary(k, default_value, what);
+      k.summary = summary(k, default_value, what) + replicates_sentence(k, shears.size());
       reports.push_back(k);
     };
     if (wants("remesh_interval"))

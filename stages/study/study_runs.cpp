@@ -100,13 +100,15 @@ RunResult shear_to_strain(const StudySetup& s, const std::string& knob, const st
 
 RunResult inject_to_rupture(const StudySetup& s, const std::string& knob, const std::string& value,
                             const std::string& shear, const std::vector<std::string>& sets,
-                            std::vector<std::vector<double>>* history) {
+                            std::vector<std::vector<double>>* history,
+                            const std::string& folder_suffix) {
   RunResult r{knob, value};
-  const std::string name = knob + "-" + value;
+  const std::string name = knob + "-" + value + folder_suffix;
   r.wall_seconds = run_program(s, name, "inject", shear, sets);
   CheckpointInfo info;
   read_checkpoint(s.work_dir + "/" + name + "/inject.h5", &info, {"inject"});
   r.observables["critical_pressure"] = result(info, "critical_pressure");
+  r.observables["onset_pore_pressure"] = result(info, "onset_pore_pressure");
   const SeriesTable t = read_table(s.work_dir + "/" + name + "/inject.csv");
   const auto& step = column(t, "step");
   r.steps = t.rows() > 1 ? std::int64_t(step.back() - step.front()) : 0;

@@ -39,12 +39,14 @@ RunResult shear_to_strain(const StudySetup& s, const std::string& knob, const st
                           const std::string& compact, double strain,
                           const std::vector<std::string>& sets);
 
-/// Injection from `shear` to the rupture: critical pressure, and its time series (kept for
-/// the comparison with the reference run): step, mean, largest, imposed and smallest pore
-/// pressure, kinetic energy.
+/// Injection from `shear` to the rupture, in work_dir/<knob>-<value><folder_suffix>/: the
+/// critical pressure (the trigger's level) and the interpolated onset pore pressure, and
+/// its time series (kept for the comparison with the reference run): step, mean, largest,
+/// imposed and smallest pore pressure, kinetic energy.
 RunResult inject_to_rupture(const StudySetup& s, const std::string& knob, const std::string& value,
                             const std::string& shear, const std::vector<std::string>& sets,
-                            std::vector<std::vector<double>>* pressure_history);
+                            std::vector<std::vector<double>>* pressure_history,
+                            const std::string& folder_suffix = "");
 
 /// generate + compact + shear to steady state with `count` spheres in a cell scaled as
 /// count^(1/3) (the layer keeps its shape): mu_ss, porosity_ss and mu_ss_std.

@@ -65,3 +65,42 @@ TEST(SlipOnset, NoOnsetBeforeAnArmedLevelIsComplete) {
   EXPECT_FALSE(slip_onset(s, 10).found);
   EXPECT_TRUE(slip_at_threshold(s, 0.1).found);
 }
+
+// A relaxed layer's levels: each pressure step sends a slip pulse (1.4e-2 m/s, decaying),
+// then the layer slips back a little for the rest of the level, as the 1,600-sphere demo
+// layer does at 0.6 τ_ss. Six rows per level, levels 0-6, the run-away at 0.2 m/s in the
+// second row of level 6. The creep is the median of the levels' means, (0.014 + 0.006 +
+// 0.002 − 3 × 0.0005) / 6 = 0.0034167 m/s: its tenfold is above every pulse, so the onset
+// is the run-away. (The median row of a level is 0.00075 m/s, whose tenfold the pulse of
+// level 2 passes: that reference fired at 0.2 MPa on the demo layer, the run-away at 1.9.)
+TEST(SlipOnset, PulsesAfterEachPressureStepAreNotAnOnset) {
+  const double pulse[6] = {0.014, 0.006, 0.002, -0.0005, -0.0005, -0.0005};
+  InjectionRows s;
+  for (int r = 0; r < 42; ++r) {
+    s.time.push_back(r + 1.0);
+    s.imposed_pressure.push_back(0.1e6 * (r / 6));
+    s.mean_pore_pressure.push_back(0.1e6 * (r / 6));
+    s.slip_velocity.push_back(r == 37 ? 0.2 : pulse[r % 6]);
+  }
+  const SlipOnset o = slip_onset(s, 10);
+  ASSERT_TRUE(o.found);
+  EXPECT_EQ(o.row, 37u);
+  EXPECT_NEAR(o.creep_velocity, 0.0205 / 6, 1e-15);
+  EXPECT_DOUBLE_EQ(o.imposed_pressure, 0.6e6);
+}
+
+// The creep of a level is its slip over its duration: rows of unequal length weigh by
+// their intervals. Level 1 has a 1 s row at 0.03 m/s and a 3 s row at 0.01 m/s, a mean of
+// 0.015 m/s (the rows' plain average would be 0.02); level 2 starts with 0.16 m/s, above
+// 10 × 0.015 and below 10 × 0.02.
+TEST(SlipOnset, ALevelsCreepIsItsSlipOverItsDuration) {
+  InjectionRows s;
+  s.time = {1, 2, 3, 6, 7, 8};
+  s.imposed_pressure = {0, 0, 0.1e6, 0.1e6, 0.2e6, 0.2e6};
+  s.mean_pore_pressure = {0, 0, 0.1e6, 0.1e6, 0.2e6, 0.2e6};
+  s.slip_velocity = {0.01, 0.01, 0.03, 0.01, 0.16, 0.16};
+  const SlipOnset o = slip_onset(s, 10);
+  ASSERT_TRUE(o.found);
+  EXPECT_EQ(o.row, 4u);
+  EXPECT_NEAR(o.creep_velocity, 0.015, 1e-15);
+}
