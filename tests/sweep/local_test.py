@@ -169,7 +169,8 @@ class LocalEngine(unittest.TestCase):
 
     def test_6_sigterm_stops_every_job_resumably(self):
         # A shear slow enough to be running when the signal comes (0.005 m/s to strain 0.6:
-        # minutes); its generate and compact take a few seconds.
+        # minutes, with the spec's 60,000-step cap lifted, which alone ended it in seconds,
+        # before the signal, on an idle machine); its generate and compact take seconds.
         text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
             '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
             'stages = ["generate", "compact", "shear", "inject"]',
@@ -177,7 +178,8 @@ class LocalEngine(unittest.TestCase):
             'collect = ["critical_pressure", "mu_ss", "porosity_ss", "tau_ss", "slip"]',
             'collect = ["mu_ss"]').replace(
             '"shear.velocity" = 0.2', '"shear.velocity" = 0.005').replace(
-            '"shear.min_strain" = 0.1', '"shear.min_strain" = 0.6')
+            '"shear.min_strain" = 0.1', '"shear.min_strain" = 0.6').replace(
+            '"shear.max_steps" = 60000', '"shear.max_steps" = 100000000')
         spec = write(os.path.join(self.tmp, "signalled.toml"), text)
         out = os.path.join(self.tmp, "signalled")
         run = subprocess.Popen([SWEEP, "run", spec, "--out", out], env=ENV,
