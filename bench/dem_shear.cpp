@@ -5,7 +5,7 @@
 // after a warm-up for each thread count in THREADS (comma-separated, default "1,2"; a
 // single count lets perf stat measure one configuration). Prints steps/s, particle-steps/s and the
 // share of time in neighbour search, contact law, gather, integration and the servos.
-// The contacts effect takes its direct path where the processor has AVX2 (dem/
+// The contacts effect takes its direct path where the processor has AVX2 (contact/
 // contact_direct.hpp); a fifth argument `batched` times the batched path instead.
 #include "bench_scene.hpp"
 #include "config/scene_config.hpp"

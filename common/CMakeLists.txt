@@ -15,16 +15,16 @@ target_link_libraries(gouge_common PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
 target_include_directories(gouge_common PUBLIC ${HDF5_C_INCLUDE_DIRS})
 # The AVX2 and AVX-512 kernels (core/simd_lanes.hpp) are chosen at run time, so only their
 # own files may use those instructions; no FMA contraction, so their lanes round exactly as the SSE2 path's.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx2.cpp
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/contact_batch_avx2.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/dem/leapfrog_avx2.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
 # The direct contact path loads bodies at any 8-byte boundary: whole 32-byte loads, which
 # GCC's generic tuning would split in two halves and a merge.
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_direct_avx2.cpp
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/contact_direct_avx2.cpp
                             PROPERTIES COMPILE_OPTIONS
                             "-mavx2;-ffp-contract=off;-mno-avx256-split-unaligned-load;-mno-avx256-split-unaligned-store")
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/dem/contact_batch_avx512.cpp
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/contact/contact_batch_avx512.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/pfv/cell_volume_batch_avx512.cpp
                             PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off")
 # The pressure solve's own dense loops (small supernodes) need the vectorizer, which

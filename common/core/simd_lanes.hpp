@@ -5,9 +5,11 @@
 // anonymous namespace on purpose: each file that instantiates a kernel with them gets its
 // own copy, so a wider instantiation can never be merged at link time into a caller on a
 // narrower path. No fused multiply-add anywhere: every lane rounds as
-// the scalar code does.
+// the scalar code does. The scalar lane type and the vector arithmetic over lanes are in
+// core/lane_math.hpp.
 #pragma once
 
+#include "core/lane_math.hpp"
 #include "core/simd.hpp"
 
 #include <immintrin.h>
@@ -18,6 +20,7 @@ namespace {
 
 struct Sse2 {
   using V = __m128d;
+  using M = V; ///< a mask: all ones or all zeros per lane
   static constexpr int width = 2;
   static V load(const double* p) { return _mm_load_pd(p); }
   static void store(double* p, V v) { _mm_store_pd(p, v); }
@@ -42,6 +45,7 @@ struct Sse2 {
 #if defined(__AVX2__)
 struct Avx2 {
   using V = __m256d;
+  using M = V; ///< a mask: all ones or all zeros per lane
   static constexpr int width = 4;
   static V load(const double* p) { return _mm256_load_pd(p); }
   static void store(double* p, V v) { _mm256_store_pd(p, v); }
@@ -84,6 +88,7 @@ struct Avx2 {
 /// unaligned (a batch's arrays are aligned for AVX2 only).
 struct Avx512 {
   using V = __m512d;
+  using M = V; ///< a mask: all ones or all zeros per lane
   static constexpr int width = 8;
   static V load(const double* p) { return _mm512_loadu_pd(p); }
   static void store(double* p, V v) { _mm512_storeu_pd(p, v); }
@@ -112,33 +117,5 @@ struct Avx512 {
 #endif
 
 } // namespace
-/// Three vectors of lanes, one per component (the lane type is named through its lane set:
-/// a vector type as a template argument would lose its attributes).
-template <class L>
-struct V3 {
-  typename L::V x, y, z;
-};
-// Eigen's order of operations for Vector3d, so that lanes round as the scalar code: sums
-// (x + y) + z; cross as in OrthoMethods.
-template <class L>
-[[gnu::always_inline]] inline typename L::V dot(const V3<L>& a, const V3<L>& b) {
-  return (a.x * b.x + a.y * b.y) + a.z * b.z;
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> cross(const V3<L>& a, const V3<L>& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> scale(typename L::V s, const V3<L>& a) {
-  return {s * a.x, s * a.y, s * a.z};
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> add(const V3<L>& a, const V3<L>& b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class L>
-[[gnu::always_inline]] inline V3<L> sub(const V3<L>& a, const V3<L>& b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
 
 } // namespace gouge::simd

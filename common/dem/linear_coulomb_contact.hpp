@@ -1,11 +1,13 @@
 // Linear elastic contact with a Coulomb slider (Cundall & Strack 1979), in
 // YADE's conventions (docs/design.md §2.1): F_n = k_n δ, k_n = 2 E r1 r2 / (r1 + r2),
 // k_s = ratio · k_n, incremental shear force rotated with the contact frame,
-// |F_t| <= F_n tan φ. Pure functions of one contact (the same law on a batch of
-// particle contacts is in contact_batch.hpp); no I/O.
+// |F_t| <= F_n tan φ. Pure functions of one contact, the scalar instantiation of the
+// law's parts (contact/normal_linear.hpp, contact/tangential_coulomb.hpp), which the batch
+// kernels of the engine (contact/) run on several lanes; no I/O.
 #pragma once
 
 #include "config/keys.hpp"
+#include "contact/contact_law.hpp"
 #include "core/scene.hpp"
 #include "core/vec.hpp"
 
@@ -34,7 +36,7 @@ inline void declare_keys(Keys& k, ContactLawParams& p) {
 /// Normal stiffness of two spheres (N/m). A plate acts as a sphere of the same radius
 /// (YADE's Ip2_FrictMat_FrictMat_FrictPhys for walls), so k_n = E r.
 inline double normal_stiffness(double E, double r1, double r2) {
-  return 2 * E * r1 * r2 / (r1 + r2);
+  return contact_parts::LinearNormal::stiffness<simd::Scalar>(2 * E, r1, r2);
 }
 
 /// Kinematics of one contact at this step, relative to side i.
@@ -52,44 +54,33 @@ struct ContactResult {
   bool sliding = false;
 };
 
-/// Rotates the stored shear force with the contact frame (normal change, then the mean
-/// spin about the normal), keeping its magnitude: a rigid rotation of the pair leaves |F_t|
-/// unchanged (objectivity). First-order rotation as in YADE's ScGeom::rotate, then
-/// projection onto the new tangent plane and restoration of the norm.
-[[gnu::always_inline]] inline Vec3 rotate_shear_force(const Vec3& shear, const Vec3& old_normal,
-                                                      const Vec3& normal, const Vec3& spin_sum,
-                                                      double dt) {
-  const double before2 = shear.squaredNorm();
-  if (before2 == 0) return Vec3::Zero();
-  Vec3 s = shear - shear.cross(old_normal.cross(normal));
-  s -= s.cross((0.5 * dt * normal.dot(spin_sum)) * normal);
-  s -= s.dot(normal) * normal;
-  const double after2 = s.squaredNorm();
-  return after2 > 0 ? Vec3(s * std::sqrt(before2 / after2)) : Vec3::Zero();
-}
-
-/// Updates the contact's stored state (normal, normal_force, shear_force) and
-/// returns the forces. k_n is the pair's normal stiffness; tan_phi the friction.
+/// Updates the contact's stored state (normal, normal_force, shear_force) and returns the
+/// forces. k_n is the pair's normal stiffness; tan_phi the friction. The law's parts
+/// (contact/contact_law.hpp) on one lane: the batch kernels run the same parts on two,
+/// four or eight, so every path gives these bits.
 [[gnu::always_inline]] inline ContactResult update_contact(Contact& c, const ContactKinematics& k,
                                                            double k_n, double stiffness_ratio,
                                                            double tan_phi, double dt) {
-  // A pair that did not touch holds a zero shear force, which the rotation keeps zero.
-  Vec3 shear = rotate_shear_force(c.shear_force, c.normal, k.normal, k.spin_sum, dt);
-  const Vec3 vt = k.relative_velocity - k.relative_velocity.dot(k.normal) * k.normal;
-  shear -= (stiffness_ratio * k_n * dt) * vt;
-  const double fn = k_n * k.overlap;
-  const double cap = fn * tan_phi;
-  const double s2 = shear.squaredNorm();
-  ContactResult r;
-  if (s2 > cap * cap) {
-    shear *= cap / std::sqrt(s2);
-    r.sliding = true;
-  }
+  using L = simd::Scalar;
+  using W = simd::V3<L>;
+  const auto lanes = [](const Vec3& v) { return W{v.x(), v.y(), v.z()}; };
+  const auto vec = [](const W& v) { return Vec3(v.x, v.y, v.z); };
+  const contact_parts::LawInput<L> in{lanes(k.normal),
+                                      k.overlap,
+                                      lanes(k.relative_velocity),
+                                      lanes(k.spin_sum),
+                                      lanes(c.normal),
+                                      lanes(c.shear_force),
+                                      k_n};
+  const contact_parts::LawOutput<L> out =
+      contact_parts::linear_coulomb_law<L>(in, stiffness_ratio, tan_phi, dt);
   c.normal = k.normal;
-  c.normal_force = fn;
-  c.shear_force = shear;
-  r.force = fn * k.normal + shear;
-  r.moment_dir = k.normal.cross(shear);
+  c.normal_force = out.fn;
+  c.shear_force = vec(out.shear);
+  ContactResult r;
+  r.force = vec(out.force);
+  r.moment_dir = vec(out.moment_dir);
+  r.sliding = out.sliding;
   return r;
 }
 

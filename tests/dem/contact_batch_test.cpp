@@ -1,8 +1,8 @@
-// The batched contact law (dem/contact_batch.hpp) against the one-contact law
+// The batched contact law (contact/contact_batch.hpp) against the one-contact law
 // (update_contact) on random contacts: every lane must give the very same bits, on the SSE2
 // path and on the AVX2 path, since the contact effect uses whichever the processor has and
 // results may not depend on the machine.
-#include "dem/contact_batch.hpp"
+#include "contact/contact_batch.hpp"
 #include "dem/linear_coulomb_contact.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The contacts effect's direct path (dem/contact_direct.hpp: four consecutive candidate
+// The contacts effect's direct path (contact/contact_direct.hpp: four consecutive candidate
 // pairs tested for touch at once, the touching ones gathered four at a time for the law,
 // the bodies copied and the sums gathered four particles at a time) against its batched
 // path (pairs staged one at a time, particles copied and summed one at a time): the

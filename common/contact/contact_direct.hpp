@@ -85,7 +85,7 @@ struct ParticleSumArgs {
 /// Pass 2 for particles p, p + 1, … four at a time while four remain before end and none
 /// of them is deferred: force += reaction's force, then += action's force (the torque
 /// alike), component by component as Vec3's += (with `set`, force = reaction's force +
-/// action's force: ContactEffect::set_forces); the reactions and actions read are left
+/// action's force: ContactEngine::forces with set); the reactions and actions read are left
 /// zero, for the next step's pass 1. Returns the first particle left for the
 /// caller (a deferred one among the next four, or the tail). Only call it where
 /// simd::supports(simd::Lanes::avx2).

@@ -1,9 +1,10 @@
 // The direct path of the contacts effect (contact_direct.hpp). This file is compiled with
 // -mavx2 and without fused multiply-add (common/CMakeLists.txt), and only called when
 // simd::supports(simd::Lanes::avx2).
+#include "contact/contact_batch_kernel.hpp"
+#include "contact/contact_direct.hpp"
+#include "contact/normal_linear.hpp"
 #include "core/simd_lanes.hpp"
-#include "dem/contact_batch_kernel.hpp"
-#include "dem/contact_direct.hpp"
 #include "dem/neighbour_search.hpp"
 
 #include <algorithm>
@@ -74,7 +75,7 @@ struct Bodies {
 }
 
 /// Branch vector i → j (shortest image along x and z), its squared length and r_i + r_j,
-/// as ContactEffect::law_on_range forms them.
+/// as ContactEngine::law_on_range forms them.
 struct Branch {
   V dx, dy, dz, dist2, reach;
 };
@@ -293,9 +294,10 @@ std::int32_t law_direct_avx2(const DirectContactArgs& args, std::int32_t k, std:
       contact_batch_kernel::store_normal_and_overlap<L>(batch, l, W{d.dx, d.dy, d.dz}, d.dist2,
                                                         d.reach);
       L::store(batch.ri + l, bi.radius), L::store(batch.rj + l, bj.radius);
-      // normal_stiffness's operations in its order, from the radii at hand (the list's
-      // per-candidate copy would be 320 KB more to read a step).
-      L::store(batch.kn + l, ((two_modulus * bi.radius) * bj.radius) / (bi.radius + bj.radius));
+      // The normal part's stiffness from the radii at hand (the list's per-candidate copy
+      // would be 320 KB more to read a step).
+      L::store(batch.kn + l,
+               contact_parts::LinearNormal::stiffness<L>(two_modulus, bi.radius, bj.radius));
       const W dv = simd::sub(bj.velocity, bi.velocity);
       L::store(batch.dvx + l, dv.x), L::store(batch.dvy + l, dv.y);
       L::store(batch.dvz + l, dv.z);

@@ -1,11 +1,14 @@
-// The body of update_contact_batch, written once for any lane width. Included only by
+// The body of update_contact_batch, written once for any lane width: the law's parts
+// (normal_linear.hpp, tangential_coulomb.hpp) stage by stage over a batch. Included only by
 // contact_batch.cpp (SSE2), contact_batch_avx2.cpp and contact_direct_avx2.cpp (AVX2) and
 // contact_batch_avx512.cpp (AVX-512), each with its own lane type declared in an
 // anonymous namespace, so the instantiations never merge at link time.
 #pragma once
 
+#include "contact/contact_batch.hpp"
+#include "contact/normal_linear.hpp"
+#include "contact/tangential_coulomb.hpp"
 #include "core/simd_lanes.hpp"
-#include "dem/contact_batch.hpp"
 
 namespace gouge::contact_batch_kernel {
 
@@ -14,6 +17,7 @@ using simd::cross;
 using simd::dot;
 using simd::scale;
 using simd::sub;
+using Tangential = contact_parts::IncrementalCoulombTangential;
 
 /// What the law gives one group of lanes (stage 4 of update), in registers.
 template <class Lanes>
@@ -68,8 +72,7 @@ template <class Lanes>
   // would stall on every chain, its iterations too long for the reorder window). The
   // stages pass their values through the batch, stored and reloaded exactly.
   constexpr int w = Lanes::width;
-  // 2. Kinematics, as ContactEffect::add_forces forms them, and rotate_shear_force up to
-  // its rescaling.
+  // 2. Kinematics, as the engine's staging forms them, and the tangential part's turn.
   for (int l = 0; l < b.size; l += w) {
     const W n = load3<Lanes>(b.nx, b.ny, b.nz, l);
     const V overlap = Lanes::load(b.overlap + l);
@@ -78,21 +81,19 @@ template <class Lanes>
     const W wi = load3<Lanes>(b.wix, b.wiy, b.wiz, l), wj = load3<Lanes>(b.wjx, b.wjy, b.wjz, l);
     const W rv = sub(load3<Lanes>(b.dvx, b.dvy, b.dvz, l),
                      cross(add(scale(arm_j, wj), scale(arm_i, wi)), n));
-    const W spin = add(wi, wj);
-    const W old_shear = load3<Lanes>(b.osx, b.osy, b.osz, l);
-    W s = sub(old_shear, cross(old_shear, cross(load3<Lanes>(b.onx, b.ony, b.onz, l), n)));
-    s = sub(s, cross(s, scale(half_dt * dot(n, spin), n)));
-    s = sub(s, scale(dot(s, n), n));
-    Lanes::store(b.before2 + l, dot(old_shear, old_shear));
-    Lanes::store(b.after2 + l, dot(s, s));
-    store3<Lanes>(b.tux, b.tuy, b.tuz, l, s);
-    store3<Lanes>(b.vtx, b.vty, b.vtz, l, sub(rv, scale(dot(rv, n), n)));
+    const auto turned =
+        Tangential::turn<Lanes>(load3<Lanes>(b.osx, b.osy, b.osz, l),
+                                load3<Lanes>(b.onx, b.ony, b.onz, l), n, add(wi, wj), half_dt);
+    Lanes::store(b.before2 + l, turned.before2);
+    Lanes::store(b.after2 + l, turned.after2);
+    store3<Lanes>(b.tux, b.tuy, b.tuz, l, turned.shear);
+    store3<Lanes>(b.vtx, b.vty, b.vtz, l, Tangential::tangential_velocity<Lanes>(rv, n));
   }
   // 3. The rescaling to the old magnitude, when the contact holds a shear force (only a
   // pair that touched before does).
   for (int l = 0; l < b.size; l += w)
     Lanes::store(b.rescale + l,
-                 Lanes::sqrt(Lanes::load(b.before2 + l) / Lanes::load(b.after2 + l)));
+                 Tangential::rescale<Lanes>(Lanes::load(b.before2 + l), Lanes::load(b.after2 + l)));
 }
 
 /// Stages 1 to 3 of update, on the whole batch.
@@ -105,36 +106,26 @@ template <class Lanes>
   prepare_after_normals<Lanes>(b, dt);
 }
 
-/// Stage 4 of update on the group of lanes from l, after prepare: increment, normal
-/// force and Coulomb cap.
+/// Stage 4 of update on the group of lanes from l, after prepare: the normal part's force,
+/// the tangential part's increment and Coulomb cap.
 template <class Lanes>
 [[gnu::always_inline]] inline GroupForces<Lanes>
 forces_of_group(const ContactBatch& b, int l, double stiffness_ratio, double tan_phi, double dt) {
   using V = typename Lanes::V;
   using W = simd::V3<Lanes>;
-  const V zero = Lanes::zero(), one = Lanes::splat(1), half = Lanes::splat(0.5);
-  const V ratio = Lanes::splat(stiffness_ratio);
-  const V step = Lanes::splat(dt), friction = Lanes::splat(tan_phi);
+  const V half = Lanes::splat(0.5);
   GroupForces<Lanes> g;
   g.normal = load3<Lanes>(b.nx, b.ny, b.nz, l);
   const W& n = g.normal;
   const V overlap = Lanes::load(b.overlap + l);
-  const V rescale = Lanes::load(b.rescale + l);
-  const V keep = Lanes::both(Lanes::not_equal(Lanes::load(b.before2 + l), zero),
-                             Lanes::greater(Lanes::load(b.after2 + l), zero));
-  const W s = load3<Lanes>(b.tux, b.tuy, b.tuz, l);
-  W shear = {Lanes::select(keep, rescale * s.x, zero), Lanes::select(keep, rescale * s.y, zero),
-             Lanes::select(keep, rescale * s.z, zero)};
   const V kn = Lanes::load(b.kn + l);
-  shear = sub(shear, scale((ratio * kn) * step, load3<Lanes>(b.vtx, b.vty, b.vtz, l)));
-  const V fn = kn * overlap;
-  const V cap = fn * friction;
-  // Few contacts slide (about 170 of 28,700 in the paper's steady shear), so the cap's
-  // square root and division are skipped where no lane slides: the same bits, as a lane
-  // that does not slide is scaled by exactly one.
-  const V s2 = dot(shear, shear);
-  const V slides = Lanes::greater(s2, cap * cap);
-  if (Lanes::any(slides)) shear = scale(Lanes::select(slides, cap / Lanes::sqrt(s2), one), shear);
+  const V fn = contact_parts::LinearNormal::force<Lanes>(kn, overlap);
+  const typename Tangential::Turned<Lanes> turned{
+      load3<Lanes>(b.tux, b.tuy, b.tuz, l), Lanes::load(b.before2 + l), Lanes::load(b.after2 + l)};
+  const W shear = Tangential::step<Lanes>(
+                      turned, Lanes::load(b.rescale + l), kn, load3<Lanes>(b.vtx, b.vty, b.vtz, l),
+                      Lanes::splat(stiffness_ratio), Lanes::splat(dt), fn, Lanes::splat(tan_phi))
+                      .shear;
 
   const W moment = cross(n, shear);
   const V arm_i = Lanes::load(b.ri + l) - half * overlap;

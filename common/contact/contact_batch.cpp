@@ -1,6 +1,6 @@
-#include "dem/contact_batch.hpp"
+#include "contact/contact_batch.hpp"
+#include "contact/contact_batch_kernel.hpp"
 #include "core/simd_lanes.hpp"
-#include "dem/contact_batch_kernel.hpp"
 
 namespace gouge {
 

@@ -1,9 +1,9 @@
 // The AVX-512 path of update_contact_batch. This file is compiled with -mavx512f
 // -mavx512dq (and without fused multiply-add, see common/CMakeLists.txt); it is only
 // called when simd::best_lanes() found AVX-512 F and DQ on the processor.
+#include "contact/contact_batch.hpp"
+#include "contact/contact_batch_kernel.hpp"
 #include "core/simd_lanes.hpp"
-#include "dem/contact_batch.hpp"
-#include "dem/contact_batch_kernel.hpp"
 
 namespace gouge {
 

@@ -1,7 +1,7 @@
-#include "dem/contact_effect.hpp"
+#include "contact/contact_engine.hpp"
+#include "contact/contact_batch.hpp"
 #include "core/parallel.hpp"
 #include "core/simd.hpp"
-#include "dem/contact_batch.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -19,17 +19,17 @@ double smallest_radius(const Particles& p) {
 }
 } // namespace
 
-ContactEffect::ContactEffect(const ContactEffectParams& params, const Scene& scene)
+ContactEngine::ContactEngine(const ContactEffectParams& params, const Scene& scene)
     : params_(params), tan_phi_(params.law.tan_friction()),
       search_({params.skin_factor * smallest_radius(scene.particles)}),
       direct_(simd::supports(simd::Lanes::avx2)) {}
 
-bool ContactEffect::use_direct_path(bool on) {
+bool ContactEngine::use_direct_path(bool on) {
   direct_ = on && simd::supports(simd::Lanes::avx2);
   return direct_;
 }
 
-void ContactEffect::set_friction_angle(double rad) {
+void ContactEngine::set_friction_angle(double rad) {
   params_.law.friction_angle_rad = rad;
   tan_phi_ = params_.law.tan_friction();
 }
@@ -40,15 +40,15 @@ double now() {
 }
 } // namespace
 
-void ContactEffect::before_forces(Scene& scene) {
-  // The displacement check runs inside add_forces' first loop, which reads the positions
+void ContactEngine::keep_list(Scene& scene) {
+  // The displacement check runs inside forces' first loop, which reads the positions
   // anyway; here only what needs no pass over the particles.
   const double t0 = now();
   if (!search_.built_for(scene) || scene.contacts.size() != pairs_.size()) rebuild(scene);
   timings_.neighbour_search += now() - t0;
 }
 
-void ContactEffect::rebuild(Scene& scene) {
+void ContactEngine::rebuild(Scene& scene) {
   search_.build(scene, pairs_);
   // The arrays sized by the list keep their memory from one rebuild to the next, with room
   // for a list that grows: fresh pages for the 2.6 MB of contacts cost more than the
@@ -108,7 +108,7 @@ void ContactEffect::rebuild(Scene& scene) {
       gather_contacts_[fill[pairs_[k].second]++] = static_cast<std::int32_t>(k);
 }
 
-std::ptrdiff_t ContactEffect::range_start(int t, int threads) const {
+std::ptrdiff_t ContactEngine::range_start(int t, int threads) const {
   // Ranges of equal contact counts (the work), cut at particle boundaries; the last range
   // runs to n whatever contacts its tail particles have.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(first_contact_.size()) - 1;
@@ -118,7 +118,7 @@ std::ptrdiff_t ContactEffect::range_start(int t, int threads) const {
          first_contact_.begin();
 }
 
-void ContactEffect::plan_deferred(int threads) {
+void ContactEngine::plan_deferred(int threads) {
   const std::size_t n = first_contact_.empty() ? 0 : first_contact_.size() - 1;
   std::vector<std::ptrdiff_t> starts(static_cast<std::size_t>(threads) + 1);
   for (int t = 0; t <= threads; ++t)
@@ -137,7 +137,7 @@ void ContactEffect::plan_deferred(int threads) {
   deferred_team_ = threads;
 }
 
-void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end) {
+void ContactEngine::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end) {
   auto& contacts = scene.contacts;
   const double ratio = params_.law.stiffness_ratio;
   const double dt = scene.clock.dt;
@@ -286,7 +286,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
   }
 }
 
-void ContactEffect::sum_per_particle(Scene& scene, bool set) {
+void ContactEngine::sum_per_particle(Scene& scene, bool set) {
   auto& P = scene.particles;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
   // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
@@ -338,15 +338,7 @@ void ContactEffect::sum_per_particle(Scene& scene, bool set) {
   }
 }
 
-void ContactEffect::add_forces(Scene& scene) {
-  forces(scene, false);
-}
-
-void ContactEffect::set_forces(Scene& scene) {
-  forces(scene, true);
-}
-
-void ContactEffect::forces(Scene& scene, bool set) {
+void ContactEngine::forces(Scene& scene, bool set) {
   double t0 = now();
   auto& P = scene.particles;
   auto& contacts = scene.contacts;
