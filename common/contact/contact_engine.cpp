@@ -1,5 +1,7 @@
 #include "contact/contact_engine.hpp"
 #include "contact/contact_batch.hpp"
+#include "contact/rolling_elastic_plastic.hpp"
+#include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "core/simd.hpp"
 
@@ -7,10 +9,14 @@
 #include <chrono>
 #include <limits>
 #include <omp.h>
+#include <unordered_map>
 
 namespace gouge {
 
 namespace {
+/// The scene.state group of the parts' contact history.
+constexpr const char* kHistoryGroup = "contact_history";
+
 double smallest_radius(const Particles& p) {
   double r = std::numeric_limits<double>::infinity();
   for (double x : p.radius)
@@ -22,7 +28,112 @@ double smallest_radius(const Particles& p) {
 ContactEngine::ContactEngine(const ContactEffectParams& params, const Scene& scene)
     : params_(params), tan_phi_(params.law.tan_friction()),
       search_({params.skin_factor * smallest_radius(scene.particles)}),
-      direct_(simd::supports(simd::Lanes::avx2)) {}
+      direct_(simd::supports(simd::Lanes::avx2)),
+      rolling_(contact_parts::find_part(contact_parts::Role::rolling, params.law.rolling)) {
+  contact_parts::find_part(contact_parts::Role::normal, params.law.normal);
+  contact_parts::find_part(contact_parts::Role::tangential, params.law.tangential);
+  if (rolling_ == contact_parts::PartId::no_rolling) return;
+  // The history a checkpoint holds, keyed by particle ids.
+  const auto group = scene.state.find(kHistoryGroup);
+  if (group == scene.state.end()) return;
+  const auto pairs = group->second.find("rolling_pairs");
+  const auto moments = group->second.find("rolling_moment");
+  if (pairs == group->second.end() || moments == group->second.end() ||
+      pairs->second.integer.size() * 3 != moments->second.real.size() * 2)
+    throw UserError("/" + std::string(kHistoryGroup) +
+                    ": rolling_pairs and rolling_moment must have one row per contact");
+  std::unordered_map<std::int64_t, std::int32_t> index_of;
+  const auto& id = scene.particles.id;
+  for (std::size_t p = 0; p < id.size(); ++p)
+    index_of[id[p]] = static_cast<std::int32_t>(p);
+  const auto index = [&](std::int64_t code) {
+    if (code < 0) return static_cast<std::int32_t>(code); // a plate
+    const auto it = index_of.find(code);
+    if (it == index_of.end())
+      throw UserError("/" + std::string(kHistoryGroup) + "/rolling_pairs: unknown particle id " +
+                      std::to_string(code));
+    return it->second;
+  };
+  const std::vector<std::int64_t>& codes = pairs->second.integer;
+  const std::vector<double>& m = moments->second.real;
+  std::vector<std::pair<std::pair<std::int32_t, std::int32_t>, Vec3>> rows(codes.size() / 2);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    rows[r] = {{index(codes[2 * r]), index(codes[2 * r + 1])},
+               Vec3(m[3 * r], m[3 * r + 1], m[3 * r + 2])};
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [pair, moment] : rows) {
+    history_pairs_.push_back(pair);
+    rolling_moment_.push_back(moment);
+  }
+}
+
+void ContactEngine::save_history(Scene& scene) const {
+  if (rolling_ == contact_parts::PartId::no_rolling) {
+    scene.state.erase(kHistoryGroup);
+    return;
+  }
+  StateArray pairs, moments;
+  pairs.columns = 2, moments.columns = 3;
+  const auto& id = scene.particles.id;
+  for (std::size_t k = 0; k < scene.contacts.size() && k < rolling_moment_.size(); ++k) {
+    const Contact& c = scene.contacts[k];
+    if (!c.touching()) continue;
+    pairs.integer.push_back(id[static_cast<std::size_t>(c.i)]);
+    pairs.integer.push_back(c.j < 0 ? c.j : id[static_cast<std::size_t>(c.j)]);
+    moments.real.insert(moments.real.end(), rolling_moment_[k].data(),
+                        rolling_moment_[k].data() + 3);
+  }
+  StateGroup& g = scene.state[kHistoryGroup];
+  g["rolling_pairs"] = std::move(pairs);
+  g["rolling_moment"] = std::move(moments);
+}
+
+void ContactEngine::carry_history() {
+  std::vector<Vec3> next(pairs_.size(), Vec3::Zero());
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    while (old < history_pairs_.size() && history_pairs_[old] < pairs_[k])
+      ++old;
+    if (old < history_pairs_.size() && history_pairs_[old] == pairs_[k])
+      next[k] = rolling_moment_[old];
+  }
+  rolling_moment_.swap(next);
+  history_pairs_ = pairs_;
+}
+
+void ContactEngine::rolling_resistance(Scene& scene) {
+  using L = simd::Scalar;
+  using W = simd::V3<L>;
+  using Rolling = contact_parts::ElasticPlasticRolling;
+  const auto lanes = [](const Vec3& v) { return W{v.x(), v.y(), v.z()}; };
+  const ContactLawParams& law = params_.law;
+  const double dt = scene.clock.dt;
+  auto& torque = scene.particles.torque;
+  auto& contacts = scene.contacts;
+  // In list order on one thread: each particle's torque sums in the same order whatever
+  // the thread count.
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const Contact& c = contacts[k];
+    Vec3& moment = rolling_moment_[k];
+    if (!c.touching()) { // lost, or never touched: no moment, no history
+      moment.setZero();
+      continue;
+    }
+    const ContactBody& bi = bodies_[c.i];
+    const bool plate = c.j < 0; // a plate acts as a sphere of i's radius that does not spin
+    const double ri = bi.radius, rj = plate ? ri : bodies_[c.j].radius;
+    const Vec3 relative_spin = (plate ? Vec3::Zero() : bodies_[c.j].spin()) - bi.spin();
+    const double kr = Rolling::stiffness<L>(law.rolling_stiffness_factor,
+                                            law.stiffness_ratio * normal_stiffness_[k], ri, rj);
+    const double cap = law.rolling_friction_coefficient * std::min(ri, rj) * c.normal_force;
+    const W m =
+        Rolling::step<L>(lanes(moment), lanes(c.normal), lanes(relative_spin), kr, dt, cap).moment;
+    moment = Vec3(m.x, m.y, m.z);
+    torque[c.i] -= moment;
+    if (!plate) torque[c.j] += moment;
+  }
+}
 
 bool ContactEngine::use_direct_path(bool on) {
   direct_ = on && simd::supports(simd::Lanes::avx2);
@@ -73,6 +184,7 @@ void ContactEngine::rebuild(Scene& scene) {
       next[k] = Contact{key.first, key.second};
   }
   scene.contacts.swap(next); // the old list becomes the spare
+  if (rolling_ != contact_parts::PartId::no_rolling) carry_history();
   results_.assign(m, ForceTorque{});
   deferred_team_ = 0;
   const auto& radius = scene.particles.radius;
@@ -426,6 +538,7 @@ void ContactEngine::forces(Scene& scene, bool set) {
   for (std::size_t p = 0; p < plate_contacts_.size(); ++p)
     scene.plates[contacts[plate_contacts_[p]].j == kBottomPlateIndex ? kBottom : kTop].force +=
         results_[plate_contacts_[p]].force;
+  if (rolling_ != contact_parts::PartId::no_rolling) rolling_resistance(scene);
   timings_.gather += now() - t1;
 }
 

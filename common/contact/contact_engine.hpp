@@ -5,6 +5,7 @@
 #pragma once
 
 #include "contact/contact_direct.hpp"
+#include "contact/contact_parts.hpp"
 #include "dem/linear_coulomb_contact.hpp"
 #include "dem/neighbour_search.hpp"
 
@@ -48,9 +49,24 @@ public:
   bool direct_path() const { return direct_; }
   const ContactTimings& timings() const { return timings_; }
   void reset_timings() { timings_ = {}; }
+  /// The rolling part in use (contact/contact_parts.hpp).
+  contact_parts::PartId rolling_part() const { return rolling_; }
+  /// Per contact of the list, its rolling moment M_r on j (N m; zero when not touching,
+  /// empty without rolling resistance): a part's history beside the list.
+  const std::vector<Vec3>& rolling_moments() const { return rolling_moment_; }
+  /// Writes the parts' history into scene.state["contact_history"] (rows keyed by the
+  /// pair's particle ids, j < 0 a plate), for a checkpoint; nothing without a part with
+  /// history. The constructor reads it back.
+  void save_history(Scene& scene) const;
 
 private:
   void rebuild(Scene& scene);
+  /// The rolling part on every touching contact, in list order: M_r updated, −M_r added
+  /// to i's torque and M_r to j's. After the law, which has set the contacts' normals and
+  /// normal forces for this step.
+  void rolling_resistance(Scene& scene);
+  /// The history of the pairs in history_pairs_ carried to the pairs of the new list.
+  void carry_history();
 
   ContactEffectParams params_;
   double tan_phi_;
@@ -91,6 +107,11 @@ private:
   /// Per particle j, where its particle contacts (i, j) start in gather_contacts_.
   std::vector<std::int32_t> gather_offsets_;
   std::vector<std::int32_t> plate_contacts_;
+  contact_parts::PartId rolling_;
+  /// The pairs the parts' history (rolling_moment_) is in the order of: the list's, or
+  /// before the first build the checkpoint's.
+  std::vector<std::pair<std::int32_t, std::int32_t>> history_pairs_;
+  std::vector<Vec3> rolling_moment_;
   /// Pass 1 on the particles [i_begin, i_end) and their own contacts (called by each
   /// thread of forces' region on its range, deferred_ planned for that team).
   void law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end);

@@ -18,6 +18,7 @@ public:
   /// add_forces on forces not yet zeroed: each particle's force and torque are set to its
   /// sums instead of added to.
   void set_forces(Scene& scene) override { engine_.forces(scene, true); }
+  void save_state(Scene& scene) const override { engine_.save_history(scene); }
 
   const ContactLawParams& law() const { return engine_.law(); }
   double tan_friction() const { return engine_.tan_friction(); }
@@ -28,6 +29,7 @@ public:
   bool direct_path() const { return engine_.direct_path(); }
   const ContactTimings& timings() const { return engine_.timings(); }
   void reset_timings() { engine_.reset_timings(); }
+  const ContactEngine& engine() const { return engine_; }
 
 private:
   ContactEngine engine_;

@@ -8,10 +8,12 @@
 
 #include "config/keys.hpp"
 #include "contact/contact_law.hpp"
+#include "contact/contact_parts.hpp"
 #include "core/scene.hpp"
 #include "core/vec.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace gouge {
 
@@ -21,6 +23,12 @@ struct ContactLawParams {
   double contact_modulus = 1e9;
   double stiffness_ratio = 0.25;
   double friction_angle_rad = 0.5236;
+  /// The law's parts, by name in contact/contact_parts.hpp's table.
+  std::string normal = "linear";
+  std::string tangential = "coulomb";
+  std::string rolling = "none";
+  double rolling_stiffness_factor = 1.0;     ///< α_r in k_r = α_r k_s r_i r_j
+  double rolling_friction_coefficient = 0.1; ///< η_r in |M_r| ≤ η_r min(r_i, r_j) F_n
   double tan_friction() const { return std::tan(friction_angle_rad); }
 };
 
@@ -31,6 +39,20 @@ inline void declare_keys(Keys& k, ContactLawParams& p) {
   k.number("friction_angle_rad", p.friction_angle_rad, "rad", {0, M_PI / 2, false, true},
            "φ of the Coulomb cap |F_t| ≤ F_n tan φ in shear and injection; the SI's "
            "\"μ_p = 0.52\" is this angle (30°)");
+  using contact_parts::Role, contact_parts::part_names;
+  k.word("normal", p.normal, part_names(Role::normal), "the normal part of the contact law");
+  k.word("tangential", p.tangential, part_names(Role::tangential),
+         "the tangential part of the contact law");
+  k.word("rolling", p.rolling, part_names(Role::rolling),
+         "the rolling resistance part: \"none\" (no moment, no cost) or \"elastic_plastic\" "
+         "(YADE's CohFrictPhys moment law)");
+  k.number("rolling_stiffness_factor", p.rolling_stiffness_factor, "–", Range::non_negative(),
+           "α_r in the rolling stiffness k_r = α_r k_s r_i r_j (YADE's alphaKr); rolling = "
+           "\"elastic_plastic\" only");
+  k.number("rolling_friction_coefficient", p.rolling_friction_coefficient, "–",
+           Range::non_negative(),
+           "η_r in the rolling cap |M_r| ≤ η_r min(r_i, r_j) F_n (YADE's etaRoll); rolling = "
+           "\"elastic_plastic\" only");
 }
 
 /// Normal stiffness of two spheres (N/m). A plate acts as a sphere of the same radius

@@ -81,6 +81,33 @@ TEST(Resume, ShearIsBitIdentical) {
                       "--set shear.max_steps=3000 --set shear.velocity=0.2", 1234);
 }
 
+// With rolling resistance on, its per-contact history (the moments M_r, kept beside the
+// contact list by the engine) goes into the resumable checkpoint and is read back: the
+// resumed shear and its final rolling moments are those of the uninterrupted run, to the bit.
+TEST(Resume, ShearWithRollingResistanceIsBitIdentical) {
+  const std::string rolling = "--set shear.max_steps=3000 --set shear.velocity=0.2 "
+                              "--set material.rolling=elastic_plastic";
+  expect_resume_exact("shear", stage_chain("compact", "resume-chain").compact, rolling, 1234, "",
+                      [](const Scene& s) {
+                        const auto g = s.state.find("contact_history");
+                        ASSERT_NE(g, s.state.end()) << "no rolling history in the checkpoint";
+                        EXPECT_GT(g->second.at("rolling_moment").real.size(), 0u);
+                      });
+  // expect_resume_exact's folder (scratch_dir("resume-shear"), which would empty it).
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("gouge-test-resume-shear-" + std::to_string(::getpid()));
+  const Scene whole = read_checkpoint((dir / "whole.h5").string(), nullptr, {});
+  const Scene parts = read_checkpoint((dir / "parts.h5").string(), nullptr, {});
+  const StateGroup& a = whole.state.at("contact_history");
+  const StateGroup& b = parts.state.at("contact_history");
+  EXPECT_EQ(a.at("rolling_pairs").integer, b.at("rolling_pairs").integer);
+  EXPECT_EQ(a.at("rolling_moment").real, b.at("rolling_moment").real);
+  double largest = 0;
+  for (double m : a.at("rolling_moment").real)
+    largest = std::max(largest, std::abs(m));
+  EXPECT_GT(largest, 0) << "the rolling part never acted";
+}
+
 // Across a pressure step (every 1000 steps here) and a remesh of the pore network
 // (remesh_interval 1000): interrupted at step 1500 of the pressure phase (after the
 // relaxation), the resumed run crosses the step and remesh at 2000 with the restored
