@@ -75,14 +75,17 @@ void ContactEngine::save_history(Scene& scene) const {
   }
   StateArray pairs, moments;
   pairs.columns = 2, moments.columns = 3;
+  // From the history's own pairs (those of the list since its last build; the list itself
+  // may have lost contacts since, to the plates' glue). A contact that does not touch holds
+  // no moment, and one that holds none needs no row: it is read back as zero.
   const auto& id = scene.particles.id;
-  for (std::size_t k = 0; k < scene.contacts.size() && k < rolling_moment_.size(); ++k) {
-    const Contact& c = scene.contacts[k];
-    if (!c.touching()) continue;
-    pairs.integer.push_back(id[static_cast<std::size_t>(c.i)]);
-    pairs.integer.push_back(c.j < 0 ? c.j : id[static_cast<std::size_t>(c.j)]);
-    moments.real.insert(moments.real.end(), rolling_moment_[k].data(),
-                        rolling_moment_[k].data() + 3);
+  for (std::size_t k = 0; k < history_pairs_.size(); ++k) {
+    const Vec3& m = rolling_moment_[k];
+    if (m == Vec3::Zero()) continue;
+    const auto [i, j] = history_pairs_[k];
+    pairs.integer.push_back(id[static_cast<std::size_t>(i)]);
+    pairs.integer.push_back(j < 0 ? j : id[static_cast<std::size_t>(j)]);
+    moments.real.insert(moments.real.end(), m.data(), m.data() + 3);
   }
   StateGroup& g = scene.state[kHistoryGroup];
   g["rolling_pairs"] = std::move(pairs);

@@ -54,9 +54,9 @@ public:
   /// Per contact of the list, its rolling moment M_r on j (N m; zero when not touching,
   /// empty without rolling resistance): a part's history beside the list.
   const std::vector<Vec3>& rolling_moments() const { return rolling_moment_; }
-  /// Writes the parts' history into scene.state["contact_history"] (rows keyed by the
-  /// pair's particle ids, j < 0 a plate), for a checkpoint; nothing without a part with
-  /// history. The constructor reads it back.
+  /// Writes the parts' history into scene.state["contact_history"] (a row per contact
+  /// that holds a moment, keyed by the pair's particle ids, j < 0 a plate), for a
+  /// checkpoint; nothing without a part with history. The constructor reads it back.
   void save_history(Scene& scene) const;
 
 private:

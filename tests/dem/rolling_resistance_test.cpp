@@ -52,12 +52,8 @@ double cap() {
 double step(ContactEffect& c, Scene& s, double w) {
   s.particles.angular_velocity[0] = Vec3(0, 0, -0.5 * w);
   s.particles.angular_velocity[1] = Vec3(0, 0, 0.5 * w);
-  for (auto& f : s.particles.force)
-    f.setZero();
-  for (auto& t : s.particles.torque)
-    t.setZero();
   c.before_forces(s);
-  c.add_forces(s);
+  c.set_forces(s); // as the step loop: the contacts set every force and torque
   const Vec3 m = c.engine().rolling_moments().at(0);
   // The moment about z only, and what the bodies receive: no slip, so no shear force and
   // the torques are the rolling moment's alone (exactly: the shear increment is zero).
@@ -143,10 +139,8 @@ TEST(RollingResistance, NoneResistsNothing) {
   for (int k = 0; k < 10; ++k) {
     s.particles.angular_velocity[0] = Vec3(0, 0, -0.5 * kSpin);
     s.particles.angular_velocity[1] = Vec3(0, 0, 0.5 * kSpin);
-    for (auto& t : s.particles.torque)
-      t.setZero();
     c.before_forces(s);
-    c.add_forces(s);
+    c.set_forces(s);
   }
   EXPECT_TRUE(c.engine().rolling_moments().empty());
   EXPECT_EQ(s.particles.torque[0].norm(), 0.0);
