@@ -1,16 +1,22 @@
-#include "dem/contact_effect.hpp"
+#include "contact/contact_engine.hpp"
+#include "contact/contact_batch.hpp"
+#include "contact/rolling_elastic_plastic.hpp"
+#include "core/errors.hpp"
 #include "core/parallel.hpp"
 #include "core/simd.hpp"
-#include "dem/contact_batch.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <limits>
 #include <omp.h>
+#include <unordered_map>
 
 namespace gouge {
 
 namespace {
+/// The scene.state group of the parts' contact history.
+constexpr const char* kHistoryGroup = "contact_history";
+
 double smallest_radius(const Particles& p) {
   double r = std::numeric_limits<double>::infinity();
   for (double x : p.radius)
@@ -19,17 +25,125 @@ double smallest_radius(const Particles& p) {
 }
 } // namespace
 
-ContactEffect::ContactEffect(const ContactEffectParams& params, const Scene& scene)
+ContactEngine::ContactEngine(const ContactEffectParams& params, const Scene& scene)
     : params_(params), tan_phi_(params.law.tan_friction()),
       search_({params.skin_factor * smallest_radius(scene.particles)}),
-      direct_(simd::supports(simd::Lanes::avx2)) {}
+      direct_(simd::supports(simd::Lanes::avx2)),
+      rolling_(contact_parts::find_part(contact_parts::Role::rolling, params.law.rolling)) {
+  contact_parts::find_part(contact_parts::Role::normal, params.law.normal);
+  contact_parts::find_part(contact_parts::Role::tangential, params.law.tangential);
+  if (rolling_ == contact_parts::PartId::no_rolling) return;
+  // The history a checkpoint holds, keyed by particle ids.
+  const auto group = scene.state.find(kHistoryGroup);
+  if (group == scene.state.end()) return;
+  const auto pairs = group->second.find("rolling_pairs");
+  const auto moments = group->second.find("rolling_moment");
+  if (pairs == group->second.end() || moments == group->second.end() ||
+      pairs->second.integer.size() * 3 != moments->second.real.size() * 2)
+    throw UserError("/" + std::string(kHistoryGroup) +
+                    ": rolling_pairs and rolling_moment must have one row per contact");
+  std::unordered_map<std::int64_t, std::int32_t> index_of;
+  const auto& id = scene.particles.id;
+  for (std::size_t p = 0; p < id.size(); ++p)
+    index_of[id[p]] = static_cast<std::int32_t>(p);
+  const auto index = [&](std::int64_t code) {
+    if (code < 0) return static_cast<std::int32_t>(code); // a plate
+    const auto it = index_of.find(code);
+    if (it == index_of.end())
+      throw UserError("/" + std::string(kHistoryGroup) + "/rolling_pairs: unknown particle id " +
+                      std::to_string(code));
+    return it->second;
+  };
+  const std::vector<std::int64_t>& codes = pairs->second.integer;
+  const std::vector<double>& m = moments->second.real;
+  std::vector<std::pair<std::pair<std::int32_t, std::int32_t>, Vec3>> rows(codes.size() / 2);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    rows[r] = {{index(codes[2 * r]), index(codes[2 * r + 1])},
+               Vec3(m[3 * r], m[3 * r + 1], m[3 * r + 2])};
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [pair, moment] : rows) {
+    history_pairs_.push_back(pair);
+    rolling_moment_.push_back(moment);
+  }
+}
 
-bool ContactEffect::use_direct_path(bool on) {
+void ContactEngine::save_history(Scene& scene) const {
+  if (rolling_ == contact_parts::PartId::no_rolling) {
+    scene.state.erase(kHistoryGroup);
+    return;
+  }
+  StateArray pairs, moments;
+  pairs.columns = 2, moments.columns = 3;
+  // From the history's own pairs (those of the list since its last build; the list itself
+  // may have lost contacts since, to the plates' glue). A contact that does not touch holds
+  // no moment, and one that holds none needs no row: it is read back as zero.
+  const auto& id = scene.particles.id;
+  for (std::size_t k = 0; k < history_pairs_.size(); ++k) {
+    const Vec3& m = rolling_moment_[k];
+    if (m == Vec3::Zero()) continue;
+    const auto [i, j] = history_pairs_[k];
+    pairs.integer.push_back(id[static_cast<std::size_t>(i)]);
+    pairs.integer.push_back(j < 0 ? j : id[static_cast<std::size_t>(j)]);
+    moments.real.insert(moments.real.end(), m.data(), m.data() + 3);
+  }
+  StateGroup& g = scene.state[kHistoryGroup];
+  g["rolling_pairs"] = std::move(pairs);
+  g["rolling_moment"] = std::move(moments);
+}
+
+void ContactEngine::carry_history() {
+  std::vector<Vec3> next(pairs_.size(), Vec3::Zero());
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    while (old < history_pairs_.size() && history_pairs_[old] < pairs_[k])
+      ++old;
+    if (old < history_pairs_.size() && history_pairs_[old] == pairs_[k])
+      next[k] = rolling_moment_[old];
+  }
+  rolling_moment_.swap(next);
+  history_pairs_ = pairs_;
+}
+
+void ContactEngine::rolling_resistance(Scene& scene) {
+  using L = simd::Scalar;
+  using W = simd::V3<L>;
+  using Rolling = contact_parts::ElasticPlasticRolling;
+  const auto lanes = [](const Vec3& v) { return W{v.x(), v.y(), v.z()}; };
+  const ContactLawParams& law = params_.law;
+  const double dt = scene.clock.dt;
+  auto& torque = scene.particles.torque;
+  auto& contacts = scene.contacts;
+  // In list order on one thread: each particle's torque sums in the same order whatever
+  // the thread count.
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    const Contact& c = contacts[k];
+    Vec3& moment = rolling_moment_[k];
+    if (!c.touching()) { // lost, or never touched: no moment, no history
+      moment.setZero();
+      continue;
+    }
+    const ContactBody& bi = bodies_[c.i];
+    const bool plate = c.j < 0; // a plate acts as a sphere of i's radius that does not spin
+    const double ri = bi.radius, rj = plate ? ri : bodies_[c.j].radius;
+    const Vec3 relative_spin = (plate ? Vec3::Zero() : bodies_[c.j].spin()) - bi.spin();
+    const double kr = Rolling::stiffness<L>(law.rolling_stiffness_factor,
+                                            law.stiffness_ratio * normal_stiffness_[k], ri, rj);
+    const double cap = law.rolling_friction_coefficient * std::min(ri, rj) * c.normal_force;
+    const W m =
+        Rolling::step<L>(lanes(moment), lanes(c.normal), lanes(relative_spin), kr, dt, cap).moment;
+    moment = Vec3(m.x, m.y, m.z);
+    torque[c.i] -= moment;
+    if (!plate) torque[c.j] += moment;
+  }
+}
+
+bool ContactEngine::use_direct_path(bool on) {
   direct_ = on && simd::supports(simd::Lanes::avx2);
   return direct_;
 }
 
-void ContactEffect::set_friction_angle(double rad) {
+void ContactEngine::set_friction_angle(double rad) {
   params_.law.friction_angle_rad = rad;
   tan_phi_ = params_.law.tan_friction();
 }
@@ -40,15 +154,15 @@ double now() {
 }
 } // namespace
 
-void ContactEffect::before_forces(Scene& scene) {
-  // The displacement check runs inside add_forces' first loop, which reads the positions
+void ContactEngine::keep_list(Scene& scene) {
+  // The displacement check runs inside forces' first loop, which reads the positions
   // anyway; here only what needs no pass over the particles.
   const double t0 = now();
   if (!search_.built_for(scene) || scene.contacts.size() != pairs_.size()) rebuild(scene);
   timings_.neighbour_search += now() - t0;
 }
 
-void ContactEffect::rebuild(Scene& scene) {
+void ContactEngine::rebuild(Scene& scene) {
   search_.build(scene, pairs_);
   // The arrays sized by the list keep their memory from one rebuild to the next, with room
   // for a list that grows: fresh pages for the 2.6 MB of contacts cost more than the
@@ -73,6 +187,7 @@ void ContactEffect::rebuild(Scene& scene) {
       next[k] = Contact{key.first, key.second};
   }
   scene.contacts.swap(next); // the old list becomes the spare
+  if (rolling_ != contact_parts::PartId::no_rolling) carry_history();
   results_.assign(m, ForceTorque{});
   deferred_team_ = 0;
   const auto& radius = scene.particles.radius;
@@ -108,7 +223,7 @@ void ContactEffect::rebuild(Scene& scene) {
       gather_contacts_[fill[pairs_[k].second]++] = static_cast<std::int32_t>(k);
 }
 
-std::ptrdiff_t ContactEffect::range_start(int t, int threads) const {
+std::ptrdiff_t ContactEngine::range_start(int t, int threads) const {
   // Ranges of equal contact counts (the work), cut at particle boundaries; the last range
   // runs to n whatever contacts its tail particles have.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(first_contact_.size()) - 1;
@@ -118,7 +233,7 @@ std::ptrdiff_t ContactEffect::range_start(int t, int threads) const {
          first_contact_.begin();
 }
 
-void ContactEffect::plan_deferred(int threads) {
+void ContactEngine::plan_deferred(int threads) {
   const std::size_t n = first_contact_.empty() ? 0 : first_contact_.size() - 1;
   std::vector<std::ptrdiff_t> starts(static_cast<std::size_t>(threads) + 1);
   for (int t = 0; t <= threads; ++t)
@@ -137,7 +252,7 @@ void ContactEffect::plan_deferred(int threads) {
   deferred_team_ = threads;
 }
 
-void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end) {
+void ContactEngine::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrdiff_t i_end) {
   auto& contacts = scene.contacts;
   const double ratio = params_.law.stiffness_ratio;
   const double dt = scene.clock.dt;
@@ -286,7 +401,7 @@ void ContactEffect::law_on_range(Scene& scene, std::ptrdiff_t i_begin, std::ptrd
   }
 }
 
-void ContactEffect::sum_per_particle(Scene& scene, bool set) {
+void ContactEngine::sum_per_particle(Scene& scene, bool set) {
   auto& P = scene.particles;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(P.size());
   // Pass 2, per particle j: the reactions of its own contacts (j, ·), then the actions
@@ -338,15 +453,7 @@ void ContactEffect::sum_per_particle(Scene& scene, bool set) {
   }
 }
 
-void ContactEffect::add_forces(Scene& scene) {
-  forces(scene, false);
-}
-
-void ContactEffect::set_forces(Scene& scene) {
-  forces(scene, true);
-}
-
-void ContactEffect::forces(Scene& scene, bool set) {
+void ContactEngine::forces(Scene& scene, bool set) {
   double t0 = now();
   auto& P = scene.particles;
   auto& contacts = scene.contacts;
@@ -434,6 +541,7 @@ void ContactEffect::forces(Scene& scene, bool set) {
   for (std::size_t p = 0; p < plate_contacts_.size(); ++p)
     scene.plates[contacts[plate_contacts_[p]].j == kBottomPlateIndex ? kBottom : kTop].force +=
         results_[plate_contacts_[p]].force;
+  if (rolling_ != contact_parts::PartId::no_rolling) rolling_resistance(scene);
   timings_.gather += now() - t1;
 }
 
