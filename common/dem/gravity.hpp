@@ -2,7 +2,7 @@
 // (negligible at 5 MPa); a scene may list it.
 #pragma once
 
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 
 namespace gouge {
 

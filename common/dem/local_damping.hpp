@@ -2,7 +2,7 @@
 // F_k ← F_k (1 − λ sgn(F_k v_k)) per component, on forces and torques of free particles.
 #pragma once
 
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 
 namespace gouge {
 

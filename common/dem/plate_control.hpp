@@ -21,7 +21,7 @@
 #pragma once
 
 #include "config/keys.hpp"
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 
 namespace gouge {
 

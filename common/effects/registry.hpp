@@ -5,7 +5,7 @@
 #include "dem/linear_coulomb_contact.hpp"
 #include "dem/local_damping.hpp"
 #include "dem/plate_control.hpp"
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 #include "pfv/fluid_params.hpp"
 
 #include <memory>

@@ -4,7 +4,7 @@
 //   before_integration (servos, damping) → leapfrog → after_integration → clock
 #pragma once
 
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 
 #include <memory>
 #include <string>

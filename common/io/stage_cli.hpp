@@ -28,15 +28,17 @@ struct StageOptions {
   bool resume = false;          ///< --resume: continue from the newest resumable checkpoint
 };
 
+/// Written with designated initialisers ({.program = ..., .has_resume = true}); every
+/// member has a default, so one may be left out.
 struct StageSpec {
-  std::string program;     ///< "gouge-compact"
-  std::string description; ///< one line for --help
+  std::string program{};     ///< "gouge-compact"
+  std::string description{}; ///< one line for --help
   bool needs_config = true;
   bool needs_in = true;
   bool needs_out = true;
   bool has_resume = false;
   /// Extra flags of this program, added to the CLI11 app before parsing.
-  std::function<void(CLI::App&)> extra_flags;
+  std::function<void(CLI::App&)> extra_flags{};
   /// Exit code of a user error (bad flag, file, config): 1, but 2 for gouge-compare, whose
   /// 1 means "the files differ".
   int user_error_exit = 1;

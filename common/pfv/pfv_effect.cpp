@@ -534,6 +534,9 @@ bool PfvEffect::finish_remesh(const Scene& scene) {
   return true;
 }
 
+// One fluid step (SI eqs. 8-9): the mesh's volumes on the new positions (remeshed when
+// deformed or due), the factor when the system or dt changed, the pressures from the
+// volume rates, and the forces they put on the particles and plates.
 void PfvEffect::before_forces(Scene& scene) {
   ++timings_.steps;
   const std::int64_t step = scene.clock.step;
@@ -541,17 +544,31 @@ void PfvEffect::before_forces(Scene& scene) {
   // bits do not depend on the team's size); its result waits for the switch step.
   if (job_ && job_->done.load(std::memory_order_acquire)) job_->join(nullptr);
   if (!started_) {
-    last_frame_ = frame_of(scene, network_.frame);
-    compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
-    solve_step_ = step;
-    remesh_step_ = step;
-    started_ = true;
+    start_fluid(scene);
     return;
   }
   if (step - solve_step_ < params_.solve_interval) return;
   const double dt = static_cast<double>(step - solve_step_) * scene.clock.dt;
   if (!(dt > 0)) return;
+  MeshFrame now = update_mesh(scene, dt);
+  factorize_if_changed(step, dt);
+  solve_pressure(step, dt);
+  last_volume_.swap(volume_now_);
+  last_frame_ = std::move(now);
+  solve_step_ = step;
+  update_forces();
+}
 
+void PfvEffect::start_fluid(const Scene& scene) {
+  last_frame_ = frame_of(scene, network_.frame);
+  compute_volumes(network_, last_frame_, params_.min_fluid_fraction, last_volume_, nullptr);
+  solve_step_ = scene.clock.step;
+  remesh_step_ = scene.clock.step;
+  started_ = true;
+}
+
+MeshFrame PfvEffect::update_mesh(const Scene& scene, double dt) {
+  const std::int64_t step = scene.clock.step;
   auto t0 = std::chrono::steady_clock::now();
   MeshFrame now = frame_of(scene, network_.frame);
   // A lagged remesh switches at its step, or earlier when the old mesh's continued
@@ -565,24 +582,7 @@ void PfvEffect::before_forces(Scene& scene) {
     if (switched) now = frame_of(scene, network_.frame);
   }
   compute_volumes(network_, now, params_.min_fluid_fraction, volume_now_, &region_now_);
-  bool deformed = false;
-  const auto nc = static_cast<std::int64_t>(network_.cell_count());
-  if (!job_) {
-    double mean = 0;
-    for (double v : network_.region_volume)
-      mean += v;
-    mean /= std::max<std::int64_t>(1, nc);
-    const double tol = params_.remesh_strain_tolerance;
-#pragma omp parallel for schedule(static) if (nc >= min_parallel_items()) reduction(|| : deformed)
-    for (std::int64_t c = 0; c < nc; ++c) {
-      const double v0 = network_.region_volume[c];
-      const bool tet = network_.plate_mask[c] == 0;
-      if ((tet && region_now_[c] <= 0) || std::abs(region_now_[c] - v0) > tol * std::max(v0, mean))
-        deformed = true;
-    }
-  }
-  // Remesh well before the continued positions' limit.
-  if (!job_ && beyond_continuation(now, network_.frame, scene)) deformed = true;
+  const bool deformed = !job_ && mesh_deformed(scene, now);
   timings_.volume_update += seconds_since(t0);
 
   if (!job_ && (deformed || step - remesh_step_ >= params_.remesh_interval)) {
@@ -596,21 +596,45 @@ void PfvEffect::before_forces(Scene& scene) {
       volume_now_ = network_.fluid_volume;
     }
   }
+  return now;
+}
 
-  if (system_dirty_ || dt != factored_dt_) {
-    FactorTimes times;
-    try {
-      order_ = factorize_system(*solver_, network_, bulk_modulus_, dt, boundary_.plate_dirichlet,
-                                order_, times);
-    } catch (const NumericalError& e) {
-      throw NumericalError("step " + std::to_string(step) + ": " + e.what());
-    }
-    add_factor_times(timings_, times);
-    factored_dt_ = dt;
-    system_dirty_ = false;
+bool PfvEffect::mesh_deformed(const Scene& scene, const MeshFrame& now) const {
+  bool deformed = false;
+  const auto nc = static_cast<std::int64_t>(network_.cell_count());
+  double mean = 0;
+  for (double v : network_.region_volume)
+    mean += v;
+  mean /= std::max<std::int64_t>(1, nc);
+  const double tol = params_.remesh_strain_tolerance;
+#pragma omp parallel for schedule(static) if (nc >= min_parallel_items()) reduction(|| : deformed)
+  for (std::int64_t c = 0; c < nc; ++c) {
+    const double v0 = network_.region_volume[c];
+    const bool tet = network_.plate_mask[c] == 0;
+    if ((tet && region_now_[c] <= 0) || std::abs(region_now_[c] - v0) > tol * std::max(v0, mean))
+      deformed = true;
   }
+  // Remesh well before the continued positions' limit.
+  if (beyond_continuation(now, network_.frame, scene)) deformed = true;
+  return deformed;
+}
 
-  t0 = std::chrono::steady_clock::now();
+void PfvEffect::factorize_if_changed(std::int64_t step, double dt) {
+  if (!system_dirty_ && dt == factored_dt_) return;
+  FactorTimes times;
+  try {
+    order_ = factorize_system(*solver_, network_, bulk_modulus_, dt, boundary_.plate_dirichlet,
+                              order_, times);
+  } catch (const NumericalError& e) {
+    throw NumericalError("step " + std::to_string(step) + ": " + e.what());
+  }
+  add_factor_times(timings_, times);
+  factored_dt_ = dt;
+  system_dirty_ = false;
+}
+
+void PfvEffect::solve_pressure(std::int64_t step, double dt) {
+  const auto t0 = std::chrono::steady_clock::now();
   const auto cells = static_cast<std::int64_t>(network_.cell_count());
   volume_rate_.resize(network_.cell_count());
 #pragma omp parallel for schedule(static) if (cells >= min_parallel_items())
@@ -631,11 +655,6 @@ void PfvEffect::before_forces(Scene& scene) {
                              " of " + std::to_string(pressure_.size()));
   timings_.solve += seconds_since(t0);
   ++timings_.fluid_steps;
-
-  last_volume_.swap(volume_now_);
-  last_frame_ = std::move(now);
-  solve_step_ = step;
-  update_forces();
 }
 
 void PfvEffect::update_forces() {

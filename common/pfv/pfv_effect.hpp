@@ -27,7 +27,7 @@
 // the constructor restores from it when present.
 #pragma once
 
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 #include "pfv/fluid_params.hpp"
 #include "pfv/pore_network.hpp"
 #include "pfv/pore_network_builder.hpp"
@@ -142,6 +142,20 @@ public:
   void save_state(Scene& scene) const override;
 
 private:
+  // The parts of before_forces, in its order.
+  /// The first fluid step: positions and volumes the next one's volume rates start from.
+  void start_fluid(const Scene& scene);
+  /// The frame of the new positions and the cells' volumes on it (volume_now_); a due
+  /// remesh (or the switch to a lagged one) first.
+  MeshFrame update_mesh(const Scene& scene, double dt);
+  /// A cell's region volume strained past remesh_strain_tolerance (or a tetrahedron
+  /// turned inside out), or positions near the continued mesh's limit.
+  bool mesh_deformed(const Scene& scene, const MeshFrame& now) const;
+  /// A new Cholesky factor when the mesh or dt changed.
+  void factorize_if_changed(std::int64_t step, double dt);
+  /// The pressures from the cells' volume rates over dt; NumericalError if one is not finite.
+  void solve_pressure(std::int64_t step, double dt);
+
   MeshFrame frame_of(const Scene& scene, const MeshFrame& reference) const;
   /// Rebuilds the network from the scene; false (old network kept) when the
   /// triangulation cannot be made periodic at this step, up to kMaxRemeshRetries

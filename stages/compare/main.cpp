@@ -20,26 +20,27 @@ int main(int argc, char** argv) {
   std::vector<std::string> ignore;
   bool strict = false;
   StageSpec spec{
-      "gouge-compare",
-      "Compare two checkpoints dataset by dataset (exit 0 agree, 1 differ, 2 could not compare)",
-      false,
-      false,
-      false,
-      false,
-      [&](CLI::App& app) {
-        app.add_option("files", files, "the two HDF5 files A and B")->required()->expected(2);
-        app.add_option("--rtol", tol.rtol, "relative tolerance (to |B|), default 0")
-            ->check(CLI::NonNegativeNumber);
-        app.add_option("--atol", tol.atol, "absolute tolerance, default 0")
-            ->check(CLI::NonNegativeNumber);
-        app.add_option("--ignore", ignore,
-                       "object or attribute to skip: full name (/particles/velocity, "
-                       "/@code_version), a group (/time_series) or a name (code_version); "
-                       "repeatable");
-        app.add_flag("--strict", strict,
-                     "compare the wall-clock figures too (/time_series/wall_clock)");
-      },
-      kExitNumericalError};
+      .program = "gouge-compare",
+      .description = "Compare two checkpoints dataset by dataset (exit 0 agree, 1 differ, 2 could "
+                     "not compare)",
+      .needs_config = false,
+      .needs_in = false,
+      .needs_out = false,
+      .extra_flags =
+          [&](CLI::App& app) {
+            app.add_option("files", files, "the two HDF5 files A and B")->required()->expected(2);
+            app.add_option("--rtol", tol.rtol, "relative tolerance (to |B|), default 0")
+                ->check(CLI::NonNegativeNumber);
+            app.add_option("--atol", tol.atol, "absolute tolerance, default 0")
+                ->check(CLI::NonNegativeNumber);
+            app.add_option("--ignore", ignore,
+                           "object or attribute to skip: full name (/particles/velocity, "
+                           "/@code_version), a group (/time_series) or a name (code_version); "
+                           "repeatable");
+            app.add_flag("--strict", strict,
+                         "compare the wall-clock figures too (/time_series/wall_clock)");
+          },
+      .user_error_exit = kExitNumericalError};
   return run_stage(argc, argv, spec, [&](const StageOptions& o) {
     for (const auto& f : files)
       require_input_file("file", f);

@@ -20,13 +20,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sections;
   bool reference = false;
   StageSpec spec{
-      "gouge-config",
-      "Validate a scene config; print the named sections in normal form",
-      false,
-      false,
-      false,
-      false,
-      [&](CLI::App& app) {
+      .program = "gouge-config",
+      .description = "Validate a scene config; print the named sections in normal form",
+      .needs_config = false,
+      .needs_in = false,
+      .needs_out = false,
+      .extra_flags = [&](CLI::App& app) {
         app.add_option("--sections", sections, "sections to print (default: all)")->delimiter(',');
         app.add_flag("--reference", reference,
                      "print the reference of every section and key (Markdown) and exit");

@@ -10,13 +10,9 @@
 using namespace gouge;
 
 int main(int argc, char** argv) {
-  StageSpec spec{"gouge-generate",
-                 "Generate a loose random sphere sample ([sample] section)",
-                 true,
-                 false,
-                 true,
-                 false,
-                 {}};
+  StageSpec spec{.program = "gouge-generate",
+                 .description = "Generate a loose random sphere sample ([sample] section)",
+                 .needs_in = false};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
     StageInput in = open_stage(o, {});
     Scene scene = generate_loose_packing(in.config.sample, in.config.file, interrupt_requested);

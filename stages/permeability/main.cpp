@@ -25,13 +25,12 @@ using namespace gouge;
 int main(int argc, char** argv) {
   std::string csv;
   int slabs = 0;
-  StageSpec spec{"gouge-permeability",
-                 "Permeability k_x k_y k_z (m^2) of a checkpoint's packing (PFV network)",
-                 false,
-                 true,
-                 false,
-                 false,
-                 [&csv, &slabs](CLI::App& app) {
+  StageSpec spec{.program = "gouge-permeability",
+                 .description =
+                     "Permeability k_x k_y k_z (m^2) of a checkpoint's packing (PFV network)",
+                 .needs_config = false,
+                 .needs_out = false,
+                 .extra_flags = [&csv, &slabs](CLI::App& app) {
                    app.add_option("--out", csv, "CSV file (default: <in stem>-permeability.csv)");
                    app.add_option("--slabs", slabs,
                                   "also the profile across the gap in N equal slabs, each of "

@@ -51,13 +51,11 @@ SceneConfig post_config(const StageOptions& o, const PostInput& first) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> in_paths;
-  StageSpec spec{"gouge-post",
-                 "Analysis of checkpoints to VTK files (SI section 2)",
-                 false,
-                 false,
-                 true,
-                 false,
-                 [&](CLI::App& app) {
+  StageSpec spec{.program = "gouge-post",
+                 .description = "Analysis of checkpoints to VTK files (SI section 2)",
+                 .needs_config = false,
+                 .needs_in = false,
+                 .extra_flags = [&](CLI::App& app) {
                    app.add_option("--in", in_paths,
                                   "checkpoint, inject output or folder (its injection "
                                   "snapshots); repeatable")

@@ -2,53 +2,40 @@
 // touching a plate when shear starts are glued to it; the top plate moves along x at
 // [shear] velocity while the vertical servo holds [compact] normal_stress. Stops at
 // steady state (dem/steady_state.hpp, on the time series) or at max_strain.
-#include "dem/contact_effect.hpp"
-#include "dem/observables.hpp"
 #include "dem/plate_glue.hpp"
 #include "dem/plate_stress_mean.hpp"
 #include "dem/steady_state.hpp"
-#include "dem/time_step.hpp"
 #include "effects/stage_context.hpp"
 #include "effects/stage_loop.hpp"
-#include "io/stage_io.hpp"
+#include "effects/stage_start.hpp"
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 using namespace gouge;
 
 int main(int argc, char** argv) {
-  StageSpec spec{"gouge-shear",
-                 "Drained shear of a compacted layer to steady state",
-                 true,
-                 true,
-                 true,
-                 true,
-                 {}};
+  const StageSpec spec{.program = "gouge-shear",
+                       .description = "Drained shear of a compacted layer to steady state",
+                       .has_resume = true};
   return run_stage(argc, argv, spec, [](const StageOptions& o) {
-    StageInput in = open_stage(o, {"compact", "shear"}, "shear");
-    const SceneConfig& cfg = in.config;
+    StageStart start = start_stage(o, {"compact", "shear"}, "shear");
+    const SceneConfig& cfg = start.in.config;
     const ShearParams& sp = cfg.shear;
-    Scene& scene = in.scene;
-    scene.clock.dt = choose_time_step(scene.particles, cfg.material.contact_modulus,
-                                      cfg.time.step_factor, cfg.time.allow_unstable_step, cfg.file);
+    Scene& scene = start.in.scene;
     // Where shear started (slip and thickness), kept for resumed and continued runs.
-    auto& start = scene.state["shear"];
-    if (start["start"].real.size() != 2) {
+    auto& shear_start = scene.state["shear"];
+    if (shear_start["start"].real.size() != 2) {
       const auto glued = glue_to_plates(scene, sp.glue_distance);
       if (!o.quiet)
         std::fprintf(stderr, "[shear] glued %lld particles to the bottom plate, %lld to the top\n",
                      static_cast<long long>(glued[kBottom]), static_cast<long long>(glued[kTop]));
-      start["start"].real = {scene.plates[kTop].position.x(), scene.gap()};
+      shear_start["start"].real = {scene.plates[kTop].position.x(), scene.gap()};
     }
-    const double slip0 = start["start"].real[0], gap0 = start["start"].real[1];
-
-    const EffectContext context = stage_context(cfg, scene, "shear");
-    Simulation sim(scene, build_effects(sp.effects, context, "[shear] effects"));
-    const double tan_phi = context.contact_law.tan_friction();
-    const double band = cfg.post.porosity_band_exclusion >= 0 ? cfg.post.porosity_band_exclusion
-                                                              : 3 * cfg.sample.diameter_max;
+    const double slip0 = shear_start["start"].real[0], gap0 = shear_start["start"].real[1];
+    Simulation sim(
+        scene, build_effects(sp.effects, stage_context(cfg, scene, "shear"), "[shear] effects"));
 
     // shear_stress, normal_stress and friction are means over the steps since the last row.
     TimeSeries series({{"step", "1"},
@@ -73,7 +60,7 @@ int main(int argc, char** argv) {
     auto strain_of = [&](const Scene& s) { return (s.plates[kTop].position.x() - slip0) / gap0; };
     PlateStressMean plate_means(scene);
     auto row = [&](const Scene& s) {
-      const Observables ob = measure(s, tan_phi, band);
+      const Observables ob = start.measure(s);
       const auto [sigma, tau] = plate_means.take(s);
       return std::vector<double>{double(s.clock.step),
                                  s.clock.time,
@@ -117,25 +104,20 @@ int main(int argc, char** argv) {
       return steady.steady;
     };
     auto status = [&](const Scene& s) {
-      const Observables ob = measure(s, tan_phi, band);
+      const Observables ob = start.measure(s);
       char b[200];
       std::snprintf(b, sizeof b, "strain=%.4f mu=%.4f n=%.4f sigma_n=%.4g Pa", strain_of(s),
                     ob.normal_stress > 0 ? ob.shear_stress / ob.normal_stress : 0, ob.porosity_gap,
                     ob.normal_stress);
       return std::string(b);
     };
-    const StageLoopSettings ls =
-        stage_loop_settings("shear", o, cfg.output, sp.max_steps, sp.checkpoint_every);
-    CheckpointInfo info = output_info(in, "shear");
 
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::int64_t step0 = scene.clock.step;
+    StageTimer timer(scene);
     auto each_step = [&](Scene& s) { plate_means.accumulate(s); };
-    const StageOutcome outcome =
-        run_stage_loop(sim, series, ls, info, {row, done, status, each_step});
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::int64_t steps = scene.clock.step - step0;
+    const StageOutcome outcome = run_stage_loop(
+        sim, series, stage_loop_settings("shear", o, cfg.output, sp.max_steps, sp.checkpoint_every),
+        start.info, {row, done, status, each_step});
+    timer.stop(scene);
     // Window means; if the run stopped on a guard, the last window's means, flagged.
     SteadyStateParams window_params = ssp;
     steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
@@ -147,7 +129,8 @@ int main(int argc, char** argv) {
       steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
                                  column("shear_stress"), window_params);
     }
-    const Observables ob = measure(scene, tan_phi, band);
+    const Observables ob = start.measure(scene);
+    CheckpointInfo info = start.info;
     info.results["tau_ss"] = steady.shear_stress_mean;
     info.results["mu_ss"] = steady.friction_mean;
     info.results["porosity_ss"] = steady.porosity_mean;
@@ -155,7 +138,6 @@ int main(int argc, char** argv) {
     info.results["steady"] = steady.steady ? 1.0 : 0.0;
     info.results["shear_strain"] = strain_of(scene);
     info.results["normal_stress"] = ob.normal_stress;
-    info.results["dt"] = scene.clock.dt;
     info.labels["porosity_ss_definition"] = "1 - V_solid / (gap * Lx * Lz), window mean";
     // The paper group's definition, over the same window: only the particles not glued to
     // a plate count as solid (docs/validation.md, porosity).
@@ -165,11 +147,7 @@ int main(int argc, char** argv) {
             .porosity_mean;
     info.labels["porosity_free_particles_ss_definition"] =
         "1 - V_free / (gap * Lx * Lz), free = not glued to a plate, window mean";
-    sim.save_state();
-    series.save(scene);
-    series.write_csv(sibling_path(o.out, "", ".csv"));
-    write_checkpoint(o.out, scene, info);
-    std::remove(resume_path(o.out).c_str());
+    finish_stage(o, sim, series, info);
     if (!steady.steady)
       std::fprintf(stderr, "gouge-shear: warning: stopped by %s before a steady state\n",
                    outcome == StageOutcome::MaxSteps ? "max_steps" : "max_strain");
@@ -179,8 +157,8 @@ int main(int argc, char** argv) {
                    "tau_ss = %.5g Pa, porosity_ss (gap) = %.4f, %.1f us/step "
                    "(%.3g particle-steps/s) -> %s\n",
                    steady.steady ? "steady state" : "stopped", strain_of(scene),
-                   static_cast<long long>(steps), steady.friction_mean, steady.friction_std,
-                   steady.shear_stress_mean, steady.porosity_mean, steps ? 1e6 * wall / steps : 0.0,
-                   wall > 0 ? steps * double(scene.particles.size()) / wall : 0.0, o.out.c_str());
+                   static_cast<long long>(timer.steps()), steady.friction_mean, steady.friction_std,
+                   steady.shear_stress_mean, steady.porosity_mean, timer.microseconds_per_step(),
+                   timer.particle_steps_per_second(scene), o.out.c_str());
   });
 }

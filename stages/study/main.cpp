@@ -112,36 +112,33 @@ int main(int argc, char** argv) {
   std::vector<std::int64_t> sizes;
   double strain = 0.3;
   std::int64_t steps_per_level = 1000;
-  StageSpec spec{"gouge-study",
-                 "Accuracy against cost: sweeps of the time step, remesh policy, fluid "
-                 "sub-cycling, pressure-solve precision and sample size, errors against a "
-                 "fine reference run",
-                 true,
-                 false,
-                 true,
-                 false,
-                 [&](CLI::App& app) {
-                   app.add_option("--compact", compact,
-                                  "compacted checkpoint of the study scene (time-step sweep)");
-                   app.add_option(
-                       "--shear", shear,
+  StageSpec spec{
+      .program = "gouge-study",
+      .description = "Accuracy against cost: sweeps of the time step, remesh policy, fluid "
+                     "sub-cycling, pressure-solve precision and sample size, errors against a "
+                     "fine reference run",
+      .needs_in = false,
+      .extra_flags = [&](CLI::App& app) {
+        app.add_option("--compact", compact,
+                       "compacted checkpoint of the study scene (time-step sweep)");
+        app.add_option("--shear", shear,
                        "steady-state shear checkpoint (remesh, sub-cycling and precision sweeps)");
-                   app.add_option("--work", work, "folder for the runs (default runs/study)");
-                   app.add_option("--knobs", knobs,
-                                  "knobs to sweep (default all: step_factor remesh_interval "
-                                  "remesh_strain_tolerance solve_interval sample_size)");
-                   app.add_option("--sizes", sizes,
-                                  "sphere counts of the sample-size sweep (default count/4, "
-                                  "count/2, count)");
-                   app.add_option("--strain", strain,
-                                  "shear strain of each time-step run (default 0.3); "
-                                  "friction and porosity are means over its second half")
-                       ->check(CLI::PositiveNumber);
-                   app.add_option("--steps-per-level", steps_per_level,
-                                  "[inject] steps_per_pressure_step of the injection runs "
-                                  "(default 1000)")
-                       ->check(CLI::PositiveNumber);
-                 }};
+        app.add_option("--work", work, "folder for the runs (default runs/study)");
+        app.add_option("--knobs", knobs,
+                       "knobs to sweep (default all: step_factor remesh_interval "
+                       "remesh_strain_tolerance solve_interval sample_size)");
+        app.add_option("--sizes", sizes,
+                       "sphere counts of the sample-size sweep (default count/4, "
+                       "count/2, count)");
+        app.add_option("--strain", strain,
+                       "shear strain of each time-step run (default 0.3); "
+                       "friction and porosity are means over its second half")
+            ->check(CLI::PositiveNumber);
+        app.add_option("--steps-per-level", steps_per_level,
+                       "[inject] steps_per_pressure_step of the injection runs "
+                       "(default 1000)")
+            ->check(CLI::PositiveNumber);
+      }};
   return run_stage(argc, argv, spec, [&](const StageOptions& o) {
     const SceneConfig cfg = load_scene_config(o.config, o.set);
     const std::set<std::string> known = {

@@ -1,4 +1,4 @@
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 #include "core/parallel.hpp"
 
 namespace gouge {
