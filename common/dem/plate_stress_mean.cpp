@@ -5,20 +5,20 @@
 namespace gouge {
 
 PlateStressMean::PlateStressMean(Scene& scene)
-    : sums_(scene.state["plate_stress_mean"]["sums"].real) {
-  if (sums_.size() != 3) sums_.assign(3, 0.0);
-}
+    : normal_stress_sum_(state_value(scene, "plate_stress_mean", "normal_stress_sum")),
+      shear_stress_sum_(state_value(scene, "plate_stress_mean", "shear_stress_sum")),
+      steps_(state_value(scene, "plate_stress_mean", "steps")) {}
 
 void PlateStressMean::accumulate(const Scene& scene) {
-  sums_[0] += top_plate_normal_stress(scene);
-  sums_[1] += top_plate_shear_stress(scene);
-  sums_[2] += 1;
+  normal_stress_sum_ += top_plate_normal_stress(scene);
+  shear_stress_sum_ += top_plate_shear_stress(scene);
+  steps_ += 1;
 }
 
 std::pair<double, double> PlateStressMean::take(const Scene& scene) {
   std::pair<double, double> m{top_plate_normal_stress(scene), top_plate_shear_stress(scene)};
-  if (sums_[2] > 0) m = {sums_[0] / sums_[2], sums_[1] / sums_[2]};
-  sums_.assign(3, 0.0);
+  if (steps_ > 0) m = {normal_stress_sum_ / steps_, shear_stress_sum_ / steps_};
+  normal_stress_sum_ = shear_stress_sum_ = steps_ = 0;
   return m;
 }
 

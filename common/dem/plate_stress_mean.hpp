@@ -4,7 +4,7 @@
 // live in the scene state, so a resumed run reports the same rows.
 #pragma once
 
-#include "core/scene.hpp"
+#include "core/restart_state.hpp"
 
 namespace gouge {
 
@@ -18,7 +18,10 @@ public:
   std::pair<double, double> take(const Scene& scene);
 
 private:
-  std::vector<double>& sums_; ///< σ_n sum, τ sum, count
+  // In /plate_stress_mean: normal_stress_sum, shear_stress_sum (Pa), steps.
+  double& normal_stress_sum_;
+  double& shear_stress_sum_;
+  double& steps_;
 };
 
 } // namespace gouge

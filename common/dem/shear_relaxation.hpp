@@ -12,7 +12,7 @@
 // scene state, so a resumed run ends the relaxation at the same step. No I/O.
 #pragma once
 
-#include "core/scene.hpp"
+#include "core/restart_state.hpp"
 
 namespace gouge {
 
@@ -31,7 +31,8 @@ struct ShearRelaxationInterval {
 
 class ShearRelaxation {
 public:
-  /// Sums kept in scene.state["inject"]["relaxation_sums"] (τ, v_x, steps).
+  /// Sums kept in /inject: relaxation_shear_stress_sum (Pa), relaxation_plate_velocity_sum
+  /// (m/s), relaxation_interval_steps.
   ShearRelaxation(Scene& scene, ShearRelaxationCriteria criteria);
   /// Adds the current step's top-plate shear stress and x velocity.
   void accumulate(const Scene& scene);
@@ -40,7 +41,9 @@ public:
 
 private:
   ShearRelaxationCriteria criteria_;
-  std::vector<double>& sums_;
+  double& shear_stress_sum_;
+  double& plate_velocity_sum_;
+  double& steps_;
 };
 
 } // namespace gouge

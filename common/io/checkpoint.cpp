@@ -448,6 +448,9 @@ Scene read_contents(const Reader& r, CheckpointInfo* out,
 
   // The version first: an older file should say so rather than miss a dataset.
   const std::int64_t version = r.int_attribute("schema_version");
+  if (version == 1)
+    r.fail("schema_version is 1 (restart state in positional arrays), this gouge reads " +
+           std::to_string(kSchemaVersion) + ": " + kRefusedSchemaHelp);
   if (version != kSchemaVersion)
     r.fail("schema_version is " + std::to_string(version) + ", expected " +
            std::to_string(kSchemaVersion));

@@ -13,7 +13,13 @@
 
 namespace gouge {
 
-inline constexpr int kSchemaVersion = 1;
+/// 2: restart state under named keys, one dataset per value (/inject/rupture_fired,
+/// /fluid/solve_step, ...; core/restart_state.hpp). 1 kept them in positional arrays
+/// (/inject/progress, /fluid/steps, ...), and is refused (kRefusedSchemaHelp).
+inline constexpr int kSchemaVersion = 2;
+/// What the reader tells the user to do with a file of an older schema.
+inline constexpr const char* kRefusedSchemaHelp =
+    "rerun the stage that wrote it with this gouge (without --resume for a -resume.h5)";
 
 struct CheckpointInfo {
   int schema_version = kSchemaVersion;
@@ -36,6 +42,8 @@ void write_checkpoint(const std::string& path, const Scene& scene, const Checkpo
 /// Reads a checkpoint. `accepted_stages` empty = any stage. Throws UserError with
 /// "<path>: <what>" for a missing or truncated file, a missing dataset
 /// ("<path>: /particles/radius: missing"), a wrong schema version or a wrong stage.
+/// Schema 1 files are refused, not converted: "<path>: schema_version is 1 (restart state
+/// in positional arrays), this gouge reads 2: <kRefusedSchemaHelp>".
 /// Contacts are restored with touching = true; forces and torques are zero.
 Scene read_checkpoint(const std::string& path, CheckpointInfo* info,
                       const std::vector<std::string>& accepted_stages);

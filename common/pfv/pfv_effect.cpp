@@ -4,6 +4,7 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "core/restart_state.hpp"
 #include "pfv/fluid_forces.hpp"
 #include "pfv/periodic_triangulation.hpp"
 #include "pfv/pore_geometry.hpp"
@@ -51,8 +52,19 @@ StateArray real_array(std::vector<double> v, std::size_t columns = 1) {
   return a;
 }
 
-std::vector<double> frame_numbers(const MeshFrame& f) {
-  return {f.cell_size.x(), f.cell_size.y(), f.cell_size.z(), f.plate_y[kBottom], f.plate_y[kTop]};
+StateArray integer_value(std::int64_t v) {
+  StateArray a;
+  a.integer = {v};
+  return a;
+}
+
+/// A mesh frame as /fluid/<prefix>_position (n × 3), _cell_size (x, y, z), _bottom_plate_y
+/// and _top_plate_y.
+void write_frame(StateGroup& g, const std::string& prefix, const MeshFrame& f) {
+  g[prefix + "_position"] = real_array(flatten(f.position), 3);
+  g[prefix + "_cell_size"] = real_array({f.cell_size.x(), f.cell_size.y(), f.cell_size.z()});
+  g[prefix + "_bottom_plate_y"] = real_array({f.plate_y[kBottom]});
+  g[prefix + "_top_plate_y"] = real_array({f.plate_y[kTop]});
 }
 
 const StateArray& state_entry(const StateGroup& g, const std::string& name, std::size_t size) {
@@ -68,12 +80,13 @@ const StateArray& state_entry(const StateGroup& g, const std::string& name, std:
 
 void read_frame(const StateGroup& g, const std::string& prefix, std::size_t n, MeshFrame& f) {
   const auto& pos = state_entry(g, prefix + "_position", 3 * n).real;
-  const auto& num = state_entry(g, prefix + "_frame", 5).real;
+  const auto& size = state_entry(g, prefix + "_cell_size", 3).real;
   f.position.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     f.position[i] = Vec3(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
-  f.cell_size = Vec3(num[0], num[1], num[2]);
-  f.plate_y = {num[3], num[4]};
+  f.cell_size = Vec3(size[0], size[1], size[2]);
+  f.plate_y = {state_value(g, "fluid", prefix + "_bottom_plate_y"),
+               state_value(g, "fluid", prefix + "_top_plate_y")};
 }
 
 void compute_volumes(const PoreNetwork& net, const MeshFrame& frame, double min_fluid_fraction,
@@ -680,37 +693,33 @@ void PfvEffect::add_forces(Scene& scene) {
 
 void PfvEffect::save_state(Scene& scene) const {
   StateGroup g;
-  g["remesh_position"] = real_array(flatten(network_.frame.position), 3);
-  g["remesh_frame"] = real_array(frame_numbers(network_.frame));
+  write_frame(g, "remesh", network_.frame);
   if (started_) {
-    g["last_solve_position"] = real_array(flatten(last_frame_.position), 3);
-    g["last_solve_frame"] = real_array(frame_numbers(last_frame_));
+    write_frame(g, "last_solve", last_frame_);
     g["last_solve_fluid_volume"] = real_array(last_volume_);
   }
   g["pressure"] = real_array(pressure_);
   if (order_.size() == network_.cell_count()) g["ordering"] = real_array(order_);
   g["ordering_reference_flops"] = real_array({solver_->metis_flops_per_unknown()});
-  StateArray steps;
-  steps.integer = {remesh_step_, solve_step_, started_ ? 1 : 0,
-                   static_cast<std::int64_t>(network_.cell_count()), ordering_age_};
-  g["steps"] = steps;
-  StateArray failures;
-  failures.integer = {failed_remeshes_};
-  g["remesh_failures"] = failures;
+  g["remesh_step"] = integer_value(remesh_step_);
+  g["solve_step"] = integer_value(solve_step_);
+  g["started"] = integer_value(started_ ? 1 : 0);
+  g["cell_count"] = integer_value(static_cast<std::int64_t>(network_.cell_count()));
+  g["ordering_age"] = integer_value(ordering_age_);
+  g["remesh_failures"] = integer_value(failed_remeshes_);
   if (job_) { // a lagged remesh between its snapshot and its switch: rebuilt on restore
     const RemeshJob& j = *job_;
-    g["pending_remesh_position"] = real_array(flatten(j.frame.position), 3);
-    g["pending_remesh_frame"] = real_array(frame_numbers(j.frame));
-    StateArray pending;
-    pending.integer = {j.snapshot_step,
-                       j.switch_step,
-                       j.by_deformation ? 1 : 0,
-                       j.old_ordering_age,
-                       j.dirichlet[0] ? 1 : 0,
-                       j.dirichlet[1] ? 1 : 0,
-                       static_cast<std::int64_t>(j.old_order.size())};
-    g["pending_remesh_steps"] = pending;
-    g["pending_remesh_numbers"] = real_array({j.metis_flops_per_unknown, j.dt});
+    write_frame(g, "pending_remesh", j.frame);
+    g["pending_remesh_snapshot_step"] = integer_value(j.snapshot_step);
+    g["pending_remesh_switch_step"] = integer_value(j.switch_step);
+    g["pending_remesh_by_deformation"] = integer_value(j.by_deformation ? 1 : 0);
+    g["pending_remesh_old_ordering_age"] = integer_value(j.old_ordering_age);
+    g["pending_remesh_bottom_dirichlet"] = integer_value(j.dirichlet[0] ? 1 : 0);
+    g["pending_remesh_top_dirichlet"] = integer_value(j.dirichlet[1] ? 1 : 0);
+    g["pending_remesh_ordering_size"] =
+        integer_value(static_cast<std::int64_t>(j.old_order.size()));
+    g["pending_remesh_metis_flops_per_unknown"] = real_array({j.metis_flops_per_unknown});
+    g["pending_remesh_dt"] = real_array({j.dt});
     if (!j.old_order.empty()) g["pending_remesh_ordering"] = real_array(j.old_order);
   }
   scene.state["fluid"] = std::move(g);
@@ -719,48 +728,49 @@ void PfvEffect::save_state(Scene& scene) const {
 void PfvEffect::restore(const Scene& scene) {
   const StateGroup& g = scene.state.at("fluid");
   const std::size_t n = scene.particles.size();
-  const auto& steps = state_entry(g, "steps", 5).integer;
+  auto integer = [&](const std::string& key) { return state_integer(g, "fluid", key); };
   MeshFrame ref;
   read_frame(g, "remesh", n, ref);
   ref.radius = scene.particles.radius;
   network_ = build_pore_network(ref, network_options(params_));
-  const auto nc = static_cast<std::size_t>(steps[3]);
-  if (network_.cell_count() != nc)
-    throw UserError("/fluid/steps: the saved mesh had " + std::to_string(nc) +
+  const std::int64_t saved_cells = integer("cell_count");
+  if (saved_cells < 0 || network_.cell_count() != static_cast<std::size_t>(saved_cells))
+    throw UserError("/fluid/cell_count: the saved mesh had " + std::to_string(saved_cells) +
                     " cells, the rebuilt one has " + std::to_string(network_.cell_count()));
+  const auto nc = static_cast<std::size_t>(saved_cells);
   pressure_ = state_entry(g, "pressure", nc).real;
   if (g.count("ordering")) order_ = state_entry(g, "ordering", nc).real;
   if (g.count("ordering_reference_flops"))
-    solver_->set_metis_flops_per_unknown(state_entry(g, "ordering_reference_flops", 1).real[0]);
-  ordering_age_ = steps[4];
-  if (g.count("remesh_failures"))
-    failed_remeshes_ = state_entry(g, "remesh_failures", 1).integer[0];
-  remesh_step_ = steps[0];
-  solve_step_ = steps[1];
-  started_ = steps[2] != 0;
+    solver_->set_metis_flops_per_unknown(state_value(g, "fluid", "ordering_reference_flops"));
+  ordering_age_ = integer("ordering_age");
+  if (g.count("remesh_failures")) failed_remeshes_ = integer("remesh_failures");
+  remesh_step_ = integer("remesh_step");
+  solve_step_ = integer("solve_step");
+  started_ = integer("started") != 0;
   if (started_) {
     read_frame(g, "last_solve", n, last_frame_);
     last_frame_.radius = scene.particles.radius;
     last_volume_ = state_entry(g, "last_solve_fluid_volume", nc).real;
   }
-  if (g.count("pending_remesh_steps")) {
-    const auto& pending = state_entry(g, "pending_remesh_steps", 7).integer;
+  if (g.count("pending_remesh_snapshot_step")) {
     auto job = std::make_unique<RemeshJob>();
     read_frame(g, "pending_remesh", n, job->frame);
     job->frame.radius = scene.particles.radius;
-    job->snapshot_step = pending[0];
-    job->switch_step = pending[1];
-    job->by_deformation = pending[2] != 0;
-    job->old_ordering_age = pending[3];
-    job->dirichlet = {pending[4] != 0, pending[5] != 0};
-    const auto& numbers = state_entry(g, "pending_remesh_numbers", 2).real;
-    job->metis_flops_per_unknown = numbers[0];
-    job->dt = numbers[1];
-    if (pending[6] < 0 || pending[6] > std::int64_t(1) << 40)
-      throw UserError("/fluid/pending_remesh_steps: ordering size " + std::to_string(pending[6]));
-    if (pending[6] > 0)
+    job->snapshot_step = integer("pending_remesh_snapshot_step");
+    job->switch_step = integer("pending_remesh_switch_step");
+    job->by_deformation = integer("pending_remesh_by_deformation") != 0;
+    job->old_ordering_age = integer("pending_remesh_old_ordering_age");
+    job->dirichlet = {integer("pending_remesh_bottom_dirichlet") != 0,
+                      integer("pending_remesh_top_dirichlet") != 0};
+    job->metis_flops_per_unknown =
+        state_value(g, "fluid", "pending_remesh_metis_flops_per_unknown");
+    job->dt = state_value(g, "fluid", "pending_remesh_dt");
+    const std::int64_t ordering_size = integer("pending_remesh_ordering_size");
+    if (ordering_size < 0 || ordering_size > std::int64_t(1) << 40)
+      throw UserError("/fluid/pending_remesh_ordering_size: " + std::to_string(ordering_size));
+    if (ordering_size > 0)
       job->old_order =
-          state_entry(g, "pending_remesh_ordering", static_cast<std::size_t>(pending[6])).real;
+          state_entry(g, "pending_remesh_ordering", static_cast<std::size_t>(ordering_size)).real;
     job_ = std::move(job);
     launch_remesh();
   }

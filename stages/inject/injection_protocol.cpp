@@ -1,6 +1,7 @@
 #include "injection_protocol.hpp"
 
 #include "core/errors.hpp"
+#include "core/restart_state.hpp"
 #include "dem/analysis_slip_onset.hpp"
 #include "dem/plate_control.hpp"
 #include "dem/shear_relaxation.hpp"
@@ -36,7 +37,55 @@ double input_shear_stress(const StageOptions& o, const StageStart& start) {
   return tau_ss;
 }
 
+/// The scene, after checking that a resumed run's checkpoint holds every value of the
+/// progress, each as one number (a damaged file, or one of another gouge-inject, may not).
+Scene& resumed_progress(const StageOptions& o, Scene& scene) {
+  if (!o.resume) return scene;
+  const auto group = scene.state.find("inject");
+  const StateGroup none;
+  for (const std::string& key : InjectProgress::keys()) {
+    try {
+      state_value(group == scene.state.end() ? none : group->second, "inject", key);
+    } catch (const UserError& e) {
+      throw UserError(resume_path(o.out) + ": " + e.what() +
+                      " (not the progress of this gouge-inject); run without --resume");
+    }
+  }
+  return scene;
+}
+
 } // namespace
+
+const std::vector<std::string>& InjectProgress::keys() {
+  static const std::vector<std::string> k = {
+      "relaxation_start_step",  "relaxation_over",     "relaxation_settled",
+      "pressure_start_step",    "pressure_start_slip", "pressure_start_time",
+      "stage_start_slip",       "last_row_slip",       "last_row_time",
+      "start_snapshot_written", "snapshots_written",   "rupture_fired",
+      "critical_pressure",      "rupture_slip"};
+  return k;
+}
+
+InjectProgress::InjectProgress(Scene& s)
+    : scene_(s), relaxation_start_step(value("relaxation_start_step")),
+      relaxation_over(value("relaxation_over")), relaxation_settled(value("relaxation_settled")),
+      pressure_start_step(value("pressure_start_step")),
+      pressure_start_slip(value("pressure_start_slip")),
+      pressure_start_time(value("pressure_start_time")),
+      stage_start_slip(value("stage_start_slip")), last_row_slip(value("last_row_slip")),
+      last_row_time(value("last_row_time")),
+      start_snapshot_written(value("start_snapshot_written")),
+      snapshots_written(value("snapshots_written")), rupture_fired(value("rupture_fired")),
+      critical_pressure(value("critical_pressure")), rupture_slip(value("rupture_slip")) {}
+
+double& InjectProgress::value(const std::string& key) {
+  return state_value(scene_, "inject", key);
+}
+
+void InjectProgress::reset() {
+  for (const std::string& key : keys())
+    value(key) = 0;
+}
 
 std::vector<std::string> relaxation_effects(const InjectParams& ip) {
   std::vector<std::string> names = without(ip.effects, {"pfv", "damping"});
@@ -50,8 +99,8 @@ std::vector<std::string> pressure_phase_effects(const InjectParams& ip) {
 
 InjectionTest::InjectionTest(const StageOptions& options, StageStart& start)
     : options_(options), start_(start), config_(start.in.config), params_(config_.inject),
-      scene_(start.in.scene), tau_ss_(input_shear_stress(options, start)), progress_(scene_),
-      drained_(params_.fluid_model == "drained"),
+      scene_(start.in.scene), tau_ss_(input_shear_stress(options, start)),
+      progress_(resumed_progress(options, scene_)), drained_(params_.fluid_model == "drained"),
       context_(stage_context(config_, scene_, "inject", tau_ss_)), info_(start.info),
       series_({{"step", "1"},
                {"time", "s"},
@@ -74,28 +123,23 @@ InjectionTest::InjectionTest(const StageOptions& options, StageStart& start)
                {"relaxing", "1"},
                {"fluid_solve_time", "s", true}}),
       plate_means_(scene_) {
-  if (options.resume && progress_.v.size() != InjectState::kSize)
-    throw UserError(resume_path(options.out) + ": state inject/progress has " +
-                    std::to_string(progress_.v.size()) + " values, not " +
-                    std::to_string(InjectState::kSize) +
-                    " (written by another version of gouge-inject); run without --resume");
   if (!options.resume) {
     scene_.state.erase("fluid");
-    progress_.v.assign(InjectState::kSize, 0.0);
-    progress_.relax_start_step() = double(scene_.clock.step);
-    progress_.start_slip() = scene_.plates[kTop].position.x();
-    progress_.row_slip() = progress_.start_slip();
-    progress_.row_time() = scene_.clock.time;
+    progress_.reset();
+    progress_.relaxation_start_step = double(scene_.clock.step);
+    progress_.stage_start_slip = scene_.plates[kTop].position.x();
+    progress_.last_row_slip = progress_.stage_start_slip;
+    progress_.last_row_time = scene_.clock.time;
     if (params_.relax_max_steps == 0) begin_pressure_phase();
   }
-  pressure_start_ = static_cast<std::int64_t>(progress_.start_step());
+  pressure_start_ = static_cast<std::int64_t>(progress_.pressure_start_step);
   info_.results["tau_ss_input"] = tau_ss_;
   info_.results["shear_stress_target"] = params_.shear_stress_ratio * tau_ss_;
   if (options.resume) series_.restore(scene_);
 }
 
 bool InjectionTest::relaxed() {
-  return progress_.relaxed() != 0;
+  return progress_.relaxation_over != 0;
 }
 
 // The pressure phase begins here: rotations are accumulated from the injection start
@@ -103,15 +147,15 @@ bool InjectionTest::relaxed() {
 void InjectionTest::begin_pressure_phase() {
   for (auto& r : scene_.particles.rotation)
     r.setZero();
-  progress_.relaxed() = 1;
-  progress_.start_step() = double(scene_.clock.step);
-  progress_.pressure_start_slip() = scene_.plates[kTop].position.x();
-  progress_.pressure_start_time() = scene_.clock.time;
+  progress_.relaxation_over = 1;
+  progress_.pressure_start_step = double(scene_.clock.step);
+  progress_.pressure_start_slip = scene_.plates[kTop].position.x();
+  progress_.pressure_start_time = scene_.clock.time;
 }
 
 // No pressure before the pressure phase (the relaxation's rows report 0).
 double InjectionTest::level_pressure(std::int64_t k) {
-  return progress_.relaxed() == 0
+  return progress_.relaxation_over == 0
              ? 0.0
              : double(k / params_.steps_per_pressure_step) * params_.pressure_step;
 }
@@ -138,7 +182,7 @@ void InjectionTest::snapshot(const std::string& tag) {
   sim_->save_state();
   series_.save(scene_); // the injection's rows so far, resumed or not
   write_checkpoint(pending_path(path), scene_, i);
-  progress_.snapshots() += 1;
+  progress_.snapshots_written += 1;
 }
 
 // Effective normal stress on the top plate: total minus the fluid's share (on the
@@ -156,7 +200,7 @@ double InjectionTest::fluid_normal_stress(const Scene& s) const {
 pfv::PressureStats InjectionTest::pore_pressures(const Scene& s) {
   pfv::PressureStats ps{};
   if (fluid_) return fluid_->pressure_stats();
-  if (drained_ && progress_.relaxed() != 0) ps.mean = ps.max = ps.min = applied(s);
+  if (drained_ && progress_.relaxation_over != 0) ps.mean = ps.max = ps.min = applied(s);
   return ps;
 }
 
@@ -166,12 +210,12 @@ std::vector<double> InjectionTest::row(const Scene& s) {
   // Drained: the plate's force is the contacts' alone, sigma_n - P.
   const double effective = drained_ ? sigma : sigma - fluid_normal_stress(s);
   const double total = drained_ ? sigma + applied(s) : sigma;
-  const double slip = s.plates[kTop].position.x() - progress_.start_slip();
-  const double dt_row = s.clock.time - progress_.row_time();
-  last_velocity_ = dt_row > 0 ? (s.plates[kTop].position.x() - progress_.row_slip()) / dt_row
+  const double slip = s.plates[kTop].position.x() - progress_.stage_start_slip;
+  const double dt_row = s.clock.time - progress_.last_row_time;
+  last_velocity_ = dt_row > 0 ? (s.plates[kTop].position.x() - progress_.last_row_slip) / dt_row
                               : s.plates[kTop].velocity.x();
-  progress_.row_slip() = s.plates[kTop].position.x();
-  progress_.row_time() = s.clock.time;
+  progress_.last_row_slip = s.plates[kTop].position.x();
+  progress_.last_row_time = s.clock.time;
   const auto ps = pore_pressures(s);
   return {double(s.clock.step),
           s.clock.time,
@@ -191,7 +235,7 @@ std::vector<double> InjectionTest::row(const Scene& s) {
           double(ob.contacts + ob.plate_contacts),
           double(ob.sliding),
           ob.kinetic_energy,
-          progress_.relaxed() == 0 ? 1.0 : 0.0,
+          progress_.relaxation_over == 0 ? 1.0 : 0.0,
           fluid_ ? fluid_->timings().solve : 0.0};
 }
 
@@ -236,7 +280,7 @@ void InjectionTest::relax(const std::vector<std::string>& effects) {
   if (series_.at(series_.rows() - 1, "step") != double(scene_.clock.step))
     series_.add_row(row(scene_)); // the relaxation's last row: the pressure start
   relaxation.save_state(); // the servos' integrals, which the pressure phase's servos take up
-  progress_.relax_settled() = r == StageOutcome::Done ? 1 : 0;
+  progress_.relaxation_settled = r == StageOutcome::Done ? 1 : 0;
   if (r != StageOutcome::Done)
     std::fprintf(stderr,
                  "gouge-inject: warning: the relaxation did not settle within "
@@ -275,10 +319,10 @@ bool InjectionTest::pressure_phase_done(const Scene& s) {
   // Armed once the first pressure level is over (the start of the test, where the plate
   // leaves its shear velocity for the servo's, is not a rupture).
   const bool armed = s.clock.step - pressure_start_ >= params_.steps_per_pressure_step;
-  if (progress_.fired() == 0 && armed && last_velocity_ > params_.rupture_slip_velocity) {
-    progress_.fired() = 1;
-    progress_.critical_pressure() = p;
-    progress_.trigger_slip() = s.plates[kTop].position.x();
+  if (progress_.rupture_fired == 0 && armed && last_velocity_ > params_.rupture_slip_velocity) {
+    progress_.rupture_fired = 1;
+    progress_.critical_pressure = p;
+    progress_.rupture_slip = s.plates[kTop].position.x();
     snapshot("rupture");
     if (!options_.quiet)
       std::fprintf(stderr,
@@ -286,8 +330,8 @@ bool InjectionTest::pressure_phase_done(const Scene& s) {
                    "velocity %.3g m/s\n",
                    static_cast<long long>(s.clock.step), p, last_velocity_);
   }
-  if (progress_.fired() != 0)
-    return s.plates[kTop].position.x() - progress_.trigger_slip() >= params_.slip_after_rupture;
+  if (progress_.rupture_fired != 0)
+    return s.plates[kTop].position.x() - progress_.rupture_slip >= params_.slip_after_rupture;
   return imposed(s) > params_.max_pressure; // the next level would pass it
 }
 
@@ -295,13 +339,13 @@ std::string InjectionTest::status(const Scene& s) {
   const auto ps = pore_pressures(s);
   char b[200];
   std::snprintf(b, sizeof b, "P=%.4g Pa  mean p=%.4g Pa  slip=%.3g m  v=%.3g m/s", applied(s),
-                ps.mean, s.plates[kTop].position.x() - progress_.start_slip(),
+                ps.mean, s.plates[kTop].position.x() - progress_.stage_start_slip,
                 s.plates[kTop].velocity.x());
   return std::string(b);
 }
 
 void InjectionTest::run_pressure_steps(const std::vector<std::string>& effects) {
-  pressure_start_ = static_cast<std::int64_t>(progress_.start_step());
+  pressure_start_ = static_cast<std::int64_t>(progress_.pressure_start_step);
   sim_.emplace(scene_, build_effects(effects, context_, "[inject] effects"));
   fluid_ = sim_->find<pfv::PfvEffect>();
   normal_servo_ = sim_->find<NormalStressServo>();
@@ -310,16 +354,16 @@ void InjectionTest::run_pressure_steps(const std::vector<std::string>& effects) 
                                    "the normal servo: effects must list \"plate_servo\"");
   impose(scene_);
   if (fluid_) fluid_->set_no_flux(kTop);
-  if (progress_.started() == 0) {
+  if (progress_.start_snapshot_written == 0) {
     discard_pending_snapshots(options_.out);
     snapshot("start");
-    progress_.started() = 1;
+    progress_.start_snapshot_written = 1;
   }
   snapshot_pressures_ = params_.snapshot_pressures;
   std::sort(snapshot_pressures_.begin(), snapshot_pressures_.end());
   // Skip the creep snapshots a resumed run already wrote (the start one is first).
-  next_snapshot_ = std::min<std::size_t>(snapshot_pressures_.size(),
-                                         std::size_t(std::max(0.0, progress_.snapshots() - 1)));
+  next_snapshot_ = std::min<std::size_t>(
+      snapshot_pressures_.size(), std::size_t(std::max(0.0, progress_.snapshots_written - 1)));
   const StageLoopSettings ls = stage_loop_settings("inject", options_, config_.output,
                                                    params_.max_steps, params_.checkpoint_every);
   outcome_ = run_stage_loop(*sim_, series_, ls, info_,
@@ -364,28 +408,30 @@ void InjectionTest::record_slip_onset() {
 }
 
 void InjectionTest::write(const StageTimer& timer) {
-  if (progress_.fired() != 0) info_.results["critical_pressure"] = progress_.critical_pressure();
+  if (progress_.rupture_fired != 0)
+    info_.results["critical_pressure"] = progress_.critical_pressure;
   record_slip_onset();
-  const double slip = scene_.plates[kTop].position.x() - progress_.start_slip();
+  const double slip = scene_.plates[kTop].position.x() - progress_.stage_start_slip;
   info_.results["final_imposed_pressure"] = applied(scene_);
   info_.results["slip"] = slip;
-  info_.results["relaxation_steps"] = progress_.start_step() - progress_.relax_start_step();
-  info_.results["relaxation_settled"] = progress_.relax_settled();
-  info_.results["relaxation_slip"] = progress_.pressure_start_slip() - progress_.start_slip();
-  info_.results["pressure_start_time"] = progress_.pressure_start_time();
+  info_.results["relaxation_steps"] =
+      progress_.pressure_start_step - progress_.relaxation_start_step;
+  info_.results["relaxation_settled"] = progress_.relaxation_settled;
+  info_.results["relaxation_slip"] = progress_.pressure_start_slip - progress_.stage_start_slip;
+  info_.results["pressure_start_time"] = progress_.pressure_start_time;
   std::string files;
   for (const auto& f : pending_snapshots(options_.out))
     files += (files.empty() ? "" : ";") + f;
   info_.labels["snapshots_this_run"] = files;
   finish_stage(options_, *sim_, series_, info_, {"-start.h5", "-creep-*.h5", "-rupture.h5"});
 
-  const bool fired = progress_.fired() != 0;
+  const bool fired = progress_.rupture_fired != 0;
   if (!fired)
     std::fprintf(stderr, "gouge-inject: warning: no rupture before %s (imposed P = %.4g Pa)\n",
                  outcome_ == StageOutcome::MaxSteps ? "max_steps" : "max_pressure",
                  applied(scene_));
   if (options_.quiet) return;
-  const double critical = fired ? progress_.critical_pressure() : NAN;
+  const double critical = fired ? progress_.critical_pressure : NAN;
   if (!fluid_) {
     std::fprintf(stderr,
                  "[inject] %s after %lld steps (drained): critical pressure %.4g Pa, slip "

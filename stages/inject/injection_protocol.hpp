@@ -26,29 +26,38 @@
 
 namespace gouge {
 
-/// Progress of the test kept in the scene state, so a resumed run continues it exactly.
-struct InjectState {
-  static constexpr std::size_t kSize = 14;
-  std::vector<double>& v;
-  explicit InjectState(Scene& s) : v(s.state["inject"]["progress"].real) {}
-  // 0 pressure start step, 1 slip at the stage start, 2 fired (0/1), 3 critical pressure,
-  // 4 slip at trigger, 5 slip at the last row, 6 time at the last row, 7 snapshots written
-  // (count), 8 started (0/1), 9 relaxation over (0/1), 10 relaxation start step,
-  // 11 relaxation settled (0/1), 12 plate position at the pressure start, 13 its time
-  double& start_step() { return v[0]; }
-  double& start_slip() { return v[1]; }
-  double& fired() { return v[2]; }
-  double& critical_pressure() { return v[3]; }
-  double& trigger_slip() { return v[4]; }
-  double& row_slip() { return v[5]; }
-  double& row_time() { return v[6]; }
-  double& snapshots() { return v[7]; }
-  double& started() { return v[8]; }
-  double& relaxed() { return v[9]; }
-  double& relax_start_step() { return v[10]; }
-  double& relax_settled() { return v[11]; }
-  double& pressure_start_slip() { return v[12]; }
-  double& pressure_start_time() { return v[13]; }
+/// Progress of the test, kept in the scene state as one dataset per value under
+/// /inject/<member name>, so a resumed run continues it exactly. Steps and flags (0/1)
+/// are stored as numbers, as the other values.
+struct InjectProgress {
+  /// The member names, which are the keys in /inject.
+  static const std::vector<std::string>& keys();
+  /// Binds each member to its key (created as 0 when absent).
+  explicit InjectProgress(Scene& scene);
+  InjectProgress(const InjectProgress&) = delete;
+  InjectProgress& operator=(const InjectProgress&) = delete;
+  /// Every value 0: a fresh run.
+  void reset();
+
+private:
+  Scene& scene_; ///< first: the values below are bound through it
+  double& value(const std::string& key);
+
+public:
+  double& relaxation_start_step;  ///< the stage's first step
+  double& relaxation_over;        ///< 1 once the pressure phase has begun
+  double& relaxation_settled;     ///< 1 when the relaxation met its criteria
+  double& pressure_start_step;    ///< the pressure phase's first step
+  double& pressure_start_slip;    ///< m, top plate x at the pressure start
+  double& pressure_start_time;    ///< s, at the pressure start
+  double& stage_start_slip;       ///< m, top plate x at the stage start
+  double& last_row_slip;          ///< m, top plate x at the last time-series row
+  double& last_row_time;          ///< s, at the last row
+  double& start_snapshot_written; ///< 1 once <stem>-start.h5 is (pending) written
+  double& snapshots_written;      ///< count, the start one included
+  double& rupture_fired;          ///< 1 once the rupture trigger has fired
+  double& critical_pressure;      ///< Pa, imposed pressure at the trigger
+  double& rupture_slip;           ///< m, top plate x at the trigger
 };
 
 /// The relaxation's effects: the stage's without the fluid (no pressure yet, and the
@@ -101,9 +110,9 @@ private:
   StageStart& start_;
   const SceneConfig& config_;
   const InjectParams& params_;
-  Scene& scene_;
+  Scene& scene_; ///< first: the values below are bound through it
   double tau_ss_ = 0;
-  InjectState progress_;
+  InjectProgress progress_;
   std::int64_t pressure_start_ = 0; ///< step; set when the pressure phase begins
   bool drained_ = false;
   EffectContext context_;

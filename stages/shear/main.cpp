@@ -2,6 +2,7 @@
 // touching a plate when shear starts are glued to it; the top plate moves along x at
 // [shear] velocity while the vertical servo holds [compact] normal_stress. Stops at
 // steady state (dem/steady_state.hpp, on the time series) or at max_strain.
+#include "core/restart_state.hpp"
 #include "dem/plate_glue.hpp"
 #include "dem/plate_stress_mean.hpp"
 #include "dem/steady_state.hpp"
@@ -25,15 +26,16 @@ int main(int argc, char** argv) {
     const ShearParams& sp = cfg.shear;
     Scene& scene = start.in.scene;
     // Where shear started (slip and thickness), kept for resumed and continued runs.
-    auto& shear_start = scene.state["shear"];
-    if (shear_start["start"].real.size() != 2) {
+    if (!missing_state_keys(scene, "shear", {"start_slip", "start_gap"}).empty()) {
       const auto glued = glue_to_plates(scene, sp.glue_distance);
       if (!o.quiet)
         std::fprintf(stderr, "[shear] glued %lld particles to the bottom plate, %lld to the top\n",
                      static_cast<long long>(glued[kBottom]), static_cast<long long>(glued[kTop]));
-      shear_start["start"].real = {scene.plates[kTop].position.x(), scene.gap()};
+      state_value(scene, "shear", "start_slip") = scene.plates[kTop].position.x();
+      state_value(scene, "shear", "start_gap") = scene.gap();
     }
-    const double slip0 = shear_start["start"].real[0], gap0 = shear_start["start"].real[1];
+    const double slip0 = state_value(scene, "shear", "start_slip");
+    const double gap0 = state_value(scene, "shear", "start_gap");
     Simulation sim(
         scene, build_effects(sp.effects, stage_context(cfg, scene, "shear"), "[shear] effects"));
 

@@ -3,6 +3,8 @@
 // end in a one-line UserError naming the file, never a crash or HDF5's own noise.
 #include "io/checkpoint.hpp"
 
+#include "core/restart_state.hpp"
+
 #include "io_test_util.hpp"
 
 #include <hdf5.h>
@@ -420,6 +422,48 @@ TEST(Checkpoint, WrongSchemaVersionIsUserError) {
   expect_user_error([&] { read_checkpoint(path, nullptr, {}); },
                     {path + ": schema_version is " + std::to_string(kSchemaVersion + 1) +
                      ", expected " + std::to_string(kSchemaVersion)});
+}
+
+// Why: schema 1 kept restart state in positional arrays (/inject/progress of 14 values);
+// schema 2 reads values by name, so a schema-1 file is refused rather than misread, with
+// one line naming the file and saying what to do.
+TEST(Checkpoint, SchemaOneIsRefusedSayingWhatToDo) {
+  ScratchDir dir;
+  const std::string path = dir.file("old.h5");
+  write_checkpoint(path, random_scene(5, 5), sample_info());
+  patch_int_attribute(path, "schema_version", 1);
+  expect_user_error([&] { read_checkpoint(path, nullptr, {}); },
+                    {path + ": schema_version is 1 (restart state in positional arrays), this "
+                            "gouge reads 2: rerun the stage that wrote it",
+                     "without --resume"});
+}
+
+// Why: schema 2 keeps each restart value as its own dataset of one value under its name
+// (core/restart_state.hpp); the round trip must give back every value to the bit under
+// the same name, and a value stored as anything but one number must be named when read.
+TEST(Checkpoint, NamedRestartValuesRoundTripOneDatasetEach) {
+  ScratchDir dir;
+  const std::string path = dir.file("named.h5");
+  Scene s = random_scene(5, 8);
+  state_value(s, "inject", "critical_pressure") = 123456.789;
+  state_value(s, "inject", "rupture_fired") = 1;
+  state_integer(s, "fluid", "solve_step") = -(std::int64_t(1) << 40);
+  write_checkpoint(path, s, sample_info());
+  const Scene back = read_checkpoint(path, nullptr, {});
+  const StateGroup& inject = back.state.at("inject");
+  ASSERT_EQ(inject.size(), 2u);
+  EXPECT_EQ(inject.at("critical_pressure").real.size(), 1u);
+  EXPECT_EQ(bits(state_value(inject, "inject", "critical_pressure")), bits(123456.789));
+  EXPECT_EQ(state_value(inject, "inject", "rupture_fired"), 1.0);
+  EXPECT_EQ(state_integer(back.state.at("fluid"), "fluid", "solve_step"), -(std::int64_t(1) << 40));
+  expect_user_error([&] { state_value(inject, "inject", "rupture_slip"); },
+                    {"/inject/rupture_slip: missing"});
+  expect_user_error([&] { state_integer(inject, "inject", "rupture_fired"); },
+                    {"/inject/rupture_fired: expected one integer, found 1 real and 0 integer"});
+  StateGroup wide;
+  wide["progress"].real.assign(14, 0.0);
+  expect_user_error([&] { state_value(wide, "inject", "progress"); },
+                    {"/inject/progress: expected one number, found 14 real"});
 }
 
 // Why: a dataset removed by hand must be named in the message.

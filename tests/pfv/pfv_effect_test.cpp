@@ -130,7 +130,7 @@ TEST(PfvEffect, ResumeAcrossAPendingLaggedRemeshIsBitIdentical) {
     testing::run_coupled(s, fluid, 30); // a trigger at step 26 switches at step 34
     fluid.save_state(s);
   }
-  ASSERT_EQ(s.state.at("fluid").count("pending_remesh_steps"), 1u)
+  ASSERT_EQ(s.state.at("fluid").count("pending_remesh_snapshot_step"), 1u)
       << "the checkpoint is not inside a lag window: the test would not test it";
   Scene copy = s;
   PfvEffect resumed(lagged_params(), copy);
@@ -174,14 +174,13 @@ TEST(PfvEffect, AMissingPendingRemeshDatasetIsNamed) {
     testing::run_coupled(s, fluid, 30);
     fluid.save_state(s);
   }
-  ASSERT_EQ(s.state.at("fluid").count("pending_remesh_steps"), 1u);
-  s.state.at("fluid").erase("pending_remesh_numbers");
+  ASSERT_EQ(s.state.at("fluid").count("pending_remesh_snapshot_step"), 1u);
+  s.state.at("fluid").erase("pending_remesh_dt");
   try {
     PfvEffect resumed(lagged_params(), s);
-    FAIL() << "a checkpoint without /fluid/pending_remesh_numbers was accepted";
+    FAIL() << "a checkpoint without /fluid/pending_remesh_dt was accepted";
   } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("/fluid/pending_remesh_numbers: missing"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("/fluid/pending_remesh_dt: missing"), std::string::npos)
         << e.what();
   }
 }

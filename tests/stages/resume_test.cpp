@@ -94,12 +94,30 @@ TEST(Resume, InjectIsBitIdenticalAcrossPressureStepAndRemesh) {
 
 // Interrupted within the relaxation before the pressure steps (about 12,000 steps on this
 // scene), the resumed run ends it at the same step (its interval sums and the servos'
-// integrals are in the checkpoint) and goes on into the pressure phase.
+// integrals are in the checkpoint) and goes on into the pressure phase. The resumable
+// checkpoint keeps the test's progress under named keys (schema 2), one value each, and
+// no positional array.
 TEST(Resume, InjectIsBitIdenticalAcrossTheRelaxation) {
-  expect_resume_exact("inject", stage_chain("shear", "resume-chain").shear,
-                      "--set inject.max_steps=400 --set inject.steps_per_pressure_step=200 "
-                      "--set inject.pressure_step=2e5",
-                      777, "inject-relaxation");
+  expect_resume_exact(
+      "inject", stage_chain("shear", "resume-chain").shear,
+      "--set inject.max_steps=400 --set inject.steps_per_pressure_step=200 "
+      "--set inject.pressure_step=2e5",
+      777, "inject-relaxation", [](const Scene& s) {
+        const StateGroup& g = s.state.at("inject");
+        EXPECT_EQ(g.count("progress"), 0u) << "schema 1's positional array";
+        for (const char* key : {"relaxation_start_step", "relaxation_over", "relaxation_settled",
+                                "pressure_start_step", "pressure_start_slip", "pressure_start_time",
+                                "stage_start_slip", "last_row_slip", "last_row_time",
+                                "start_snapshot_written", "snapshots_written", "rupture_fired",
+                                "critical_pressure", "rupture_slip", "relaxation_shear_stress_sum",
+                                "relaxation_plate_velocity_sum", "relaxation_interval_steps"}) {
+          ASSERT_EQ(g.count(key), 1u) << key;
+          EXPECT_EQ(g.at(key).real.size(), 1u) << key;
+        }
+        EXPECT_EQ(g.at("relaxation_over").real[0], 0.0) << "interrupted within the relaxation";
+        EXPECT_EQ(s.state.at("plate_stress_mean").count("sums"), 0u);
+        EXPECT_EQ(s.state.at("plate_stress_mean").count("normal_stress_sum"), 1u);
+      });
 }
 
 // A background remesh pending at the interrupt ([fluid] remesh_lag 300: the interval's
@@ -112,7 +130,7 @@ TEST(Resume, InjectIsBitIdenticalAcrossAPendingBackgroundRemesh) {
                       "--set inject.steps_per_pressure_step=500 --set inject.pressure_step=2e5 "
                       "--set fluid.remesh_interval=400 --set fluid.remesh_lag=300",
                       600, "inject", [](const Scene& s) {
-                        ASSERT_EQ(s.state.at("fluid").count("pending_remesh_steps"), 1u)
+                        ASSERT_EQ(s.state.at("fluid").count("pending_remesh_snapshot_step"), 1u)
                             << "no remesh pending at the interrupt: the test would not test it";
                       });
 }

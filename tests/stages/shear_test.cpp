@@ -6,8 +6,10 @@
 #include "scene_compare.hpp"
 #include "thread_runs.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 using namespace gouge;
 using namespace gouge::testing;
@@ -142,4 +144,30 @@ TEST(Shear, DeterministicAcrossThreads) {
                                  "shear-determinism");
   ASSERT_FALSE(r.one.particles.size() == 0);
   expect_same_state(r.one, r.two);
+}
+
+// A checkpoint of schema 1 (restart state in positional arrays, before named keys) given
+// as --in: the program stops before its first step with one line naming the file and
+// saying what to do, exit 1, and writes nothing.
+TEST(Shear, SchemaOneInputIsRefusedBeforeAnythingIsWritten) {
+  const auto dir = scratch_dir("shear-schema-one");
+  const auto old = (dir / "compact-schema1.h5").string(), out = (dir / "shear.h5").string();
+  std::filesystem::copy_file(compacted(), old, std::filesystem::copy_options::overwrite_existing);
+  const hid_t f = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t a = H5Aopen(f, "schema_version", H5P_DEFAULT);
+  ASSERT_GE(a, 0);
+  const int one = 1;
+  ASSERT_GE(H5Awrite(a, H5T_NATIVE_INT, &one), 0);
+  H5Aclose(a);
+  ASSERT_GE(H5Fclose(f), 0);
+  const RunResult r =
+      run_program("shear", "--config " + kConfig + " --in " + old + " --out " + out, dir);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(old + ": schema_version is 1 (restart state in positional arrays), "
+                                "this gouge reads 2: rerun the stage that wrote it"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir / "shear.csv"));
 }
