@@ -138,7 +138,7 @@ InjectionTest::InjectionTest(const StageOptions& options, StageStart& start)
   if (options.resume) series_.restore(scene_);
 }
 
-bool InjectionTest::relaxed() {
+bool InjectionTest::relaxed() const {
   return progress_.relaxation_over != 0;
 }
 
@@ -154,21 +154,21 @@ void InjectionTest::begin_pressure_phase() {
 }
 
 // No pressure before the pressure phase (the relaxation's rows report 0).
-double InjectionTest::level_pressure(std::int64_t k) {
+double InjectionTest::level_pressure(std::int64_t k) const {
   return progress_.relaxation_over == 0
              ? 0.0
              : double(k / params_.steps_per_pressure_step) * params_.pressure_step;
 }
 
 // The pressure the next step will impose (set after each step for the next one) ...
-double InjectionTest::imposed(const Scene& s) {
+double InjectionTest::imposed(const Scene& s) const {
   return level_pressure(s.clock.step - pressure_start_);
 }
 
 // ... and the one the last step imposed: the state at step k (its row, its slip
 // velocity, a trigger that fires on it) was computed under this one. They differ on
 // the first step of a new level, where the state has not yet felt the new pressure.
-double InjectionTest::applied(const Scene& s) {
+double InjectionTest::applied(const Scene& s) const {
   return level_pressure(std::max<std::int64_t>(s.clock.step - pressure_start_ - 1, 0));
 }
 
@@ -197,7 +197,7 @@ double InjectionTest::fluid_normal_stress(const Scene& s) const {
 }
 
 // The pore pressures: the fluid's, the imposed one (drained), none (relaxing).
-pfv::PressureStats InjectionTest::pore_pressures(const Scene& s) {
+pfv::PressureStats InjectionTest::pore_pressures(const Scene& s) const {
   pfv::PressureStats ps{};
   if (fluid_) return fluid_->pressure_stats();
   if (drained_ && progress_.relaxation_over != 0) ps.mean = ps.max = ps.min = applied(s);
@@ -335,7 +335,7 @@ bool InjectionTest::pressure_phase_done(const Scene& s) {
   return imposed(s) > params_.max_pressure; // the next level would pass it
 }
 
-std::string InjectionTest::status(const Scene& s) {
+std::string InjectionTest::status(const Scene& s) const {
   const auto ps = pore_pressures(s);
   char b[200];
   std::snprintf(b, sizeof b, "P=%.4g Pa  mean p=%.4g Pa  slip=%.3g m  v=%.3g m/s", applied(s),

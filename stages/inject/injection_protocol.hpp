@@ -77,7 +77,7 @@ public:
   InjectionTest& operator=(const InjectionTest&) = delete;
 
   /// True once the relaxation is over (or was never asked for).
-  bool relaxed();
+  bool relaxed() const;
   /// 1. Runs `effects` until τ settles at the target with the plate at rest, or
   /// relax_max_steps (with a warning); then the pressure phase begins.
   void relax(const std::vector<std::string>& effects);
@@ -90,17 +90,17 @@ public:
 
 private:
   void begin_pressure_phase();
-  double level_pressure(std::int64_t k);
-  double imposed(const Scene& s);
-  double applied(const Scene& s);
+  double level_pressure(std::int64_t k) const;
+  double imposed(const Scene& s) const;
+  double applied(const Scene& s) const;
   void snapshot(const std::string& tag);
   double fluid_normal_stress(const Scene& s) const;
-  pfv::PressureStats pore_pressures(const Scene& s);
+  pfv::PressureStats pore_pressures(const Scene& s) const;
   std::vector<double> row(const Scene& s);
   void impose(const Scene& s);
   void after_pressure_step(Scene& s);
   bool pressure_phase_done(const Scene& s);
-  std::string status(const Scene& s);
+  std::string status(const Scene& s) const;
   void record_slip_onset();
   StageHooks hooks(std::function<bool(const Scene&)> done,
                    std::function<std::string(const Scene&)> status,
