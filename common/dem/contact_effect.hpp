@@ -4,7 +4,7 @@
 #pragma once
 
 #include "contact/contact_engine.hpp"
-#include "effects/effect.hpp"
+#include "core/effect.hpp"
 
 namespace gouge {
 

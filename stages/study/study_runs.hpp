@@ -25,7 +25,7 @@ struct RunResult {
   bool reference = false;
   double wall_seconds = 0;
   std::int64_t steps = 0;
-  std::map<std::string, double> observables;
+  std::map<std::string, double> observables = {};
 };
 
 /// Runs `gouge-<program> --config C --in IN --out <dir>/<program>.h5 --set ...` in
