@@ -75,8 +75,10 @@ int main(int argc, char** argv) {
   }
   // Histogram of log10(τ/dt) in half decades.
   std::printf("histogram of log10(tau/dt):\n");
-  const double lo = std::floor(2 * std::log10(quantile(0))) / 2;
-  for (double edge = lo; edge < std::log10(ratio[order.back()]); edge += 0.5) {
+  const int lowest_bin = int(std::floor(2 * std::log10(quantile(0))));
+  const int highest_bin = int(std::floor(2 * std::log10(ratio[order.back()])));
+  for (int bin = lowest_bin; bin <= highest_bin; ++bin) {
+    const double edge = 0.5 * bin;
     std::size_t n = 0;
     for (double r : ratio)
       n += std::log10(r) >= edge && std::log10(r) < edge + 0.5;

@@ -19,20 +19,22 @@ enum class Role { normal, tangential, rolling };
 enum class PartId { linear_normal, coulomb_tangential, no_rolling, elastic_plastic_rolling };
 
 struct PartEntry {
-  Role role;
   std::string_view name; ///< as written in [material]
-  PartId id;
   std::string_view doc;
+  Role role;
+  PartId id;
 };
 
 inline constexpr PartEntry kParts[] = {
-    {Role::normal, "linear", PartId::linear_normal, "F_n = k_n δ (normal_linear.hpp)"},
-    {Role::tangential, "coulomb", PartId::coulomb_tangential,
-     "incremental F_t, rotated with the frame, |F_t| ≤ F_n tan φ (tangential_coulomb.hpp)"},
-    {Role::rolling, "none", PartId::no_rolling, "no rolling resistance"},
-    {Role::rolling, "elastic_plastic", PartId::elastic_plastic_rolling,
+    {"linear", "F_n = k_n δ (normal_linear.hpp)", Role::normal, PartId::linear_normal},
+    {"coulomb",
+     "incremental F_t, rotated with the frame, |F_t| ≤ F_n tan φ (tangential_coulomb.hpp)",
+     Role::tangential, PartId::coulomb_tangential},
+    {"none", "no rolling resistance", Role::rolling, PartId::no_rolling},
+    {"elastic_plastic",
      "M_r against the relative rolling rotation, |M_r| ≤ η_r min(r_i, r_j) F_n "
-     "(rolling_elastic_plastic.hpp)"},
+     "(rolling_elastic_plastic.hpp)",
+     Role::rolling, PartId::elastic_plastic_rolling},
 };
 
 /// The names a role may take, in table order (for the config key's list of words).
