@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -36,7 +37,9 @@ bool plans(const Made& m, const std::string& program) {
 } // namespace
 
 TEST(Makefile, RerunsOnlyTheStagesWhoseInputsChanged) {
-  const fs::path dir = fs::temp_directory_path() / "gouge-test-makefile";
+  // The process id in the name: two suites (two checkouts) may run side by side.
+  const fs::path dir =
+      fs::temp_directory_path() / ("gouge-test-makefile-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::copy_file(std::string(GOUGE_SOURCE_DIR) + "/tests/pipeline/tiny_pipeline.toml",
