@@ -10,7 +10,8 @@
 #include "dem/leapfrog.hpp"
 #include "same_bits.hpp"
 
-#include <cstring>
+#include <bit>
+#include <cstdint>
 #include <gtest/gtest.h>
 #include <random>
 
@@ -81,9 +82,9 @@ TEST(LeapfrogLanes, MatchTheScalarUpdateBitForBit) {
     EXPECT_LT(lanes.particles.position[p].x(), lanes.cell.size.x());
   }
   for (std::size_t p = 67; p < 4003; p += 97)
-    EXPECT_EQ(std::memcmp(lanes.particles.orientation[p].coeffs().data(),
-                          start.particles.orientation[p].coeffs().data(), sizeof(Quat)),
-              0);
+    for (int c = 0; c < 4; ++c)
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(lanes.particles.orientation[p].coeffs()[c]),
+                std::bit_cast<std::uint64_t>(start.particles.orientation[p].coeffs()[c]));
 }
 
 // collect_glued_forces skips free particles eight at a time: the plates must still get
@@ -116,6 +117,7 @@ TEST(GluedForces, EveryGluedParticleInParticleOrder) {
   expected[kTop] += sum[kTop];
   for (int k : {kBottom, kTop})
     for (int c = 0; c < 3; ++c)
-      EXPECT_EQ(std::memcmp(&s.plates[k].force[c], &expected[k][c], sizeof(double)), 0)
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(s.plates[k].force[c]),
+                std::bit_cast<std::uint64_t>(expected[k][c]))
           << "plate " << k << " component " << c;
 }

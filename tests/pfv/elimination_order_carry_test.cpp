@@ -50,7 +50,7 @@ std::vector<double> finite_ranks(std::vector<double> r) {
 // On the same mesh every cell is kept, so the carried ranks sort the unknowns as the
 // old ones did: the factor is the one METIS gave, non-zero for non-zero.
 TEST(EliminationOrderCarry, SameMeshKeepsTheOrder) {
-  const Scene s = packing();
+  const Scene& s = packing();
   const PoreNetwork net = build_pore_network(mesh_frame_of(s), {});
   std::vector<double> rank;
   const double metis = factor_size(net, {}, &rank);
@@ -72,7 +72,7 @@ TEST(EliminationOrderCarry, SameMeshKeepsTheOrder) {
 // lower neighbours: a neighbour's chain of parents reaches the node (Liu's property
 // of the tree of a symmetric factor).
 TEST(EliminationOrderCarry, TreeParentsRankAboveChildrenAndReachNeighbours) {
-  const Scene s = packing();
+  const Scene& s = packing();
   const PoreNetwork net = build_pore_network(mesh_frame_of(s), {});
   std::vector<double> rank;
   factor_size(net, {}, &rank);
