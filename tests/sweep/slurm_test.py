@@ -109,17 +109,23 @@ class SlurmEngine(unittest.TestCase):
                        if d.startswith("compact-") and seed_1(d))
         slow = ['"shear.velocity" = 0.005', '"shear.min_strain" = 0.6']
         probe = os.path.join(self.tmp, "probe.h5")
-        argv = [os.path.join(BIN, "gouge-shear"), "--config",
-                os.path.join(self.local, compact, "config.toml"), "--in",
-                os.path.join(self.local, compact, "compact.h5"), "--out", probe, "--threads",
-                "1", "--quiet", "--set", "shear.velocity=0.005", "--set",
-                "shear.min_strain=0.6", "--set", "shear.max_steps=40000"]
         def cpu_of_children():
             usage = resource.getrusage(resource.RUSAGE_CHILDREN)
             return usage.ru_utime + usage.ru_stime
-        cpu0 = cpu_of_children()
-        subprocess.run(argv, env=ENV, capture_output=True, check=True)
-        steps = int(40000 / (cpu_of_children() - cpu0) * 180)
+        def probe_cpu(max_steps):
+            argv = [os.path.join(BIN, "gouge-shear"), "--config",
+                    os.path.join(self.local, compact, "config.toml"), "--in",
+                    os.path.join(self.local, compact, "compact.h5"), "--out", probe,
+                    "--threads", "1", "--quiet", "--set", "shear.velocity=0.005", "--set",
+                    "shear.min_strain=0.6", "--set", f"shear.max_steps={max_steps}"]
+            cpu0 = cpu_of_children()
+            subprocess.run(argv, env=ENV, capture_output=True, check=True)
+            return cpu_of_children() - cpu0
+        # The CPU per step from two probe lengths: the program's start and its writes are
+        # in both and cancel (with one probe they counted as steps, and on an idle machine
+        # the run came out short enough to end before the limit).
+        per_step = max((probe_cpu(80000) - probe_cpu(20000)) / 60000, 1e-7)
+        steps = int(180 / per_step)
         text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
             '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
             'stages = ["generate", "compact", "shear", "inject"]',
