@@ -2,9 +2,10 @@
 // checkpoint's, or a generated dense packing of 12,000 spheres), with 1 and 2
 // threads: the remesh broken into triangulation, geometry, assembly,
 // analysis and factorization, and the fluid step into volume update, solve and
-// forces, by the double-precision and the mixed-precision solve (with the
-// difference of their last pressures). The particles move by small random velocities (no DEM) so
-// that every fluid step solves a real right-hand side.
+// forces, by the double-precision and the mixed-precision solve, the latter with the
+// double and with the single-precision factorization (with the difference of their
+// last pressures from the double solve's). The particles move by small random velocities (no DEM)
+// so that every fluid step solves a real right-hand side.
 #include "core/parallel.hpp"
 #include "core/random.hpp"
 #include "pfv/pfv_effect.hpp"
@@ -25,7 +26,7 @@ namespace {
 
 /// One benchmark run; returns the last step's pore pressures.
 std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
-                        const std::vector<double>* reference) {
+                        bool single_factorization, const std::vector<double>* reference) {
   omp_set_num_threads(threads);
   Scene s = start;
   double rmin = 1;
@@ -41,6 +42,7 @@ std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
   fp.remesh_interval = steps; // one in-loop remesh at the end
   fp.remesh_strain_tolerance = 1e9;
   fp.mixed_precision_solve = mixed;
+  fp.single_factorization = single_factorization;
   const auto t0 = std::chrono::steady_clock::now();
   pfv::PfvEffect fluid(fp, s);
   const double build = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -74,9 +76,11 @@ std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
   advance(); // the remesh at remesh_interval
   const pfv::PfvTimings& r = fluid.timings();
 
-  std::printf("threads %d, %s solve: %zu particles, %zu cells, %zu unknowns, factor nnz %.3g\n",
-              threads, mixed ? "mixed-precision" : "double-precision", s.particles.size(),
-              fluid.cell_count(), fluid.unknowns(), fluid.factor_nonzeros());
+  std::printf("threads %d, %s solve, %s factorization: %zu particles, %zu cells, %zu unknowns, "
+              "factor nnz %.3g\n",
+              threads, mixed ? "mixed-precision" : "double-precision",
+              single_factorization ? "single" : "double", s.particles.size(), fluid.cell_count(),
+              fluid.unknowns(), fluid.factor_nonzeros());
   std::printf("  first build (constructor) %.3f s: triangulation %.3f s, geometry %.3f s\n", build,
               first.triangulation, first.geometry);
   std::printf("  first factorization: assembly %.3f s, analysis %.3f s, factorization %.3f s\n",
@@ -96,8 +100,9 @@ std::vector<double> run(const Scene& start, int threads, int steps, bool mixed,
         1e3 * ((vol + solve + forces) / si + r.remesh_total() / 1000));
   if (mixed) {
     std::printf("  mixed solve: %.2f single-precision corrections per fluid step, %lld double "
-                "fallbacks in %.0f steps\n",
-                corrections / n_fluid, static_cast<long long>(fallbacks), n_fluid);
+                "fallbacks in %.0f steps, %lld double factorizations\n",
+                corrections / n_fluid, static_cast<long long>(fallbacks), n_fluid,
+                static_cast<long long>(r.double_factorizations));
     if (reference && reference->size() == last.size()) {
       // The same trajectory (prescribed velocities), so the double run's last
       // pressures are the reference of the mixed run's.
@@ -123,8 +128,9 @@ int main(int argc, char** argv) {
   const int steps = argc > 2 ? std::stoi(argv[2]) : 50;
   std::printf("porosity %.4f, gap %.4g m\n", pfv::testing::porosity(scene), scene.gap());
   for (int threads : {1, 2}) {
-    const std::vector<double> reference = run(scene, threads, steps, false, nullptr);
-    run(scene, threads, steps, true, &reference);
+    const std::vector<double> reference = run(scene, threads, steps, false, false, nullptr);
+    run(scene, threads, steps, true, false, &reference);
+    run(scene, threads, steps, true, true, &reference);
   }
   return 0;
 }

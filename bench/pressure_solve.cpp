@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <omp.h>
 #include <string>
@@ -50,10 +51,28 @@ int main(int argc, char** argv) {
   std::vector<double> storage(net.cell_count());
   for (std::size_t c = 0; c < storage.size(); ++c)
     storage[c] = net.fluid_volume[c] / (bulk_modulus * dt);
-  pfv::PressureSolver solver;
+  // The double factorization (CHOLMOD) and the single one (single_cholesky.hpp) on the
+  // same analysis, alternated, three times each after the first (which includes the
+  // analysis): the median of each.
+  pfv::PressureSolver solver, single;
   solver.set_precision({true});
+  pfv::SolvePrecision single_precision{true};
+  single_precision.single_factorization = true;
+  single.set_precision(single_precision);
   double assembly = 0, analysis = 0, factorization = 0;
   solver.prepare(net, storage, {true, false}, -1, &assembly, &analysis, &factorization);
+  double ignored = 0, first_single = 0;
+  single.prepare(net, storage, {true, false}, -1, &ignored, &ignored, &first_single);
+  std::vector<double> double_seconds, single_seconds;
+  for (int r = 0; r < 3; ++r) {
+    double d = 0, s = 0;
+    solver.prepare(net, storage, {true, false}, -1, nullptr, nullptr, &d);
+    single.prepare(net, storage, {true, false}, -1, nullptr, nullptr, &s);
+    double_seconds.push_back(d);
+    single_seconds.push_back(s);
+  }
+  std::sort(double_seconds.begin(), double_seconds.end());
+  std::sort(single_seconds.begin(), single_seconds.end());
   pfv::CholeskyFactor& f = solver.factor();
   const auto n = static_cast<std::size_t>(f.size());
   Random rng(3);
@@ -64,10 +83,27 @@ int main(int argc, char** argv) {
   // (and the single-precision copy holds only that).
   const double values = f.factor_nonzeros(), read = f.substitution().values_read();
   std::printf("%zu unknowns, factor %.3g values stored, %.3g read per sweep (%.0f MB double, "
-              "%.0f MB single) in %zu supernodes, %.0f%% in the top separators (one thread); "
+              "%.0f MB single) in %zu supernodes, %.0f%% in the top separators; "
               "analysis %.3f s, factorization %.3f s\n",
               n, values, read, read * 8 / 1e6, read * 4 / 1e6, f.substitution().supernodes(),
               100 * f.substitution().top_share(), analysis, factorization);
+  std::printf("factorization (median of 3, %d threads): double %.3f s, single %.3f s "
+              "(%lld double fallbacks)\n",
+              omp_get_max_threads(), double_seconds[1], single_seconds[1],
+              static_cast<long long>(single.factorization_fallbacks()));
+  // The float factor's solve against the double one (the mixed solve's correction).
+  {
+    std::vector<double> xs(n);
+    f.solve(b.data(), x.data());
+    single.factor().solve_single(b.data(), xs.data());
+    double d = 0, scale = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      d = std::max(d, std::abs(xs[k] - x[k]));
+      scale = std::max(scale, std::abs(x[k]));
+    }
+    std::printf("float factor's solve: max relative difference %.3g from the double one\n",
+                d / scale);
+  }
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     const auto d = time_calls(repeats, [&] { f.solve(b.data(), x.data()); });

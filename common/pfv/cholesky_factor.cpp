@@ -65,20 +65,27 @@ std::vector<int> CholeskyFactor::ordering() const {
   return std::vector<int>(perm, perm + n_);
 }
 
-void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
-                               double* factorization_seconds, const std::vector<int>* ordering) {
-  factored_ = false;
-  substitution_.release_single();
+namespace {
+cholmod_sparse* to_cholmod(const LowerCsc& a, cholmod_common* common) {
   const auto nnz = static_cast<std::size_t>(a.column_start[a.n]);
-  cholmod_sparse* m = cholmod_allocate_sparse(a.n, a.n, nnz, 1, 1, -1, CHOLMOD_REAL, common_);
+  cholmod_sparse* m = cholmod_allocate_sparse(a.n, a.n, nnz, 1, 1, -1, CHOLMOD_REAL, common);
   if (!m) throw NumericalError("pfv: CHOLMOD: cannot allocate the pressure matrix");
   std::memcpy(m->p, a.column_start.data(), sizeof(int) * (a.n + 1));
   std::memcpy(m->i, a.row.data(), sizeof(int) * nnz);
   std::memcpy(m->x, a.value.data(), sizeof(double) * nnz);
+  return m;
+}
+} // namespace
 
+void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
+                               double* factorization_seconds, const std::vector<int>* ordering) {
+  factored_ = false;
+  double_current_ = false;
+  substitution_.release_single();
   const bool same_pattern =
       factor_ && a.n == n_ && a.column_start == pattern_start_ && a.row == pattern_row_;
   if (!same_pattern) {
+    cholmod_sparse* m = to_cholmod(a, common_);
     const auto t0 = std::chrono::steady_clock::now();
     if (factor_) cholmod_free_factor(&factor_, common_);
     if (ordering && static_cast<int>(ordering->size()) == a.n) {
@@ -95,16 +102,43 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
       ++metis_orderings_;
     }
     ++analyses_;
+    cholmod_free_sparse(&m, common_);
     if (analysis_seconds) *analysis_seconds += seconds_since(t0);
-    if (!factor_) {
-      cholmod_free_sparse(&m, common_);
+    if (!factor_)
       throw NumericalError("pfv: CHOLMOD analysis failed (status " +
                            std::to_string(common_->status) + ")");
-    }
     n_ = a.n;
     pattern_start_ = a.column_start;
     pattern_row_ = a.row;
+    substitution_.setup(*factor_); // the structure and its two-set split (no values read)
   }
+  if (!single_factorization_) {
+    matrix_ = LowerCsc();
+    factorize_double(a, factorization_seconds);
+    if (keep_single_) substitution_.setup_single(*factor_);
+    factored_ = true;
+    return;
+  }
+  matrix_ = a;
+  const auto t1 = std::chrono::steady_clock::now();
+  const std::array<const std::vector<std::int32_t>*, 3> sets{
+      &substitution_.set(0), &substitution_.set(1), &substitution_.set(2)};
+  const int failed = factorize_single(*factor_, a, sets, single_work_);
+  if (failed < 0) substitution_.setup_single(*factor_, single_work_.data());
+  decltype(single_work_)().swap(single_work_);
+  if (factorization_seconds) *factorization_seconds += seconds_since(t1);
+  if (failed >= 0) {
+    // Not definite at float's precision: the double factor, and its rounded copy.
+    ++single_fallbacks_;
+    ++single_pivot_failures_;
+    factorize_double(a, factorization_seconds);
+    substitution_.setup_single(*factor_);
+  }
+  factored_ = true;
+}
+
+void CholeskyFactor::factorize_double(const LowerCsc& a, double* factorization_seconds) {
+  cholmod_sparse* m = to_cholmod(a, common_);
   const auto t1 = std::chrono::steady_clock::now();
   const int ok = cholmod_factorize(m, factor_, common_);
   if (factorization_seconds) *factorization_seconds += seconds_since(t1);
@@ -114,13 +148,19 @@ void CholeskyFactor::factorize(const LowerCsc& a, double* analysis_seconds,
     throw NumericalError("pfv: CHOLMOD factorization of the pressure matrix failed (not positive "
                          "definite at column " +
                          std::to_string(factor_->minor) + " of " + std::to_string(a.n) + ")");
-  substitution_.setup(*factor_);
-  if (keep_single_) substitution_.setup_single(*factor_);
-  factored_ = true;
+  double_current_ = true;
+}
+
+void CholeskyFactor::ensure_double_factor() {
+  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  if (double_current_) return;
+  ++single_fallbacks_;
+  factorize_double(matrix_, nullptr);
+  substitution_.setup_single(*factor_);
 }
 
 void CholeskyFactor::solve(const double* b, double* x) {
-  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  ensure_double_factor();
   substitution_.solve(*factor_, b, x);
 }
 
@@ -135,7 +175,7 @@ void CholeskyFactor::solve_single_permuted(const double* b, double* x) {
 }
 
 void CholeskyFactor::cholmod_reference_solve(const double* b, double* x) {
-  if (!ready()) throw NumericalError("pfv: pressure solve without a factor");
+  ensure_double_factor();
   cholmod_dense rhs;
   rhs.nrow = static_cast<std::size_t>(n_);
   rhs.ncol = 1;

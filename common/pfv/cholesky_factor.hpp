@@ -4,6 +4,8 @@
 // reused for every solve until the next factorize().
 #pragma once
 
+#include "pfv/lower_csc.hpp"
+#include "pfv/single_cholesky.hpp"
 #include "pfv/supernodal_solve.hpp"
 
 #include <cstdint>
@@ -14,15 +16,6 @@ struct cholmod_factor_struct;
 struct cholmod_dense_struct;
 
 namespace gouge::pfv {
-
-/// Lower triangle (row >= column) of a symmetric matrix, compressed by column,
-/// row indices sorted within each column.
-struct LowerCsc {
-  int n = 0;
-  std::vector<int> column_start; ///< size n + 1
-  std::vector<int> row;
-  std::vector<double> value;
-};
 
 class CholeskyFactor {
 public:
@@ -57,7 +50,24 @@ public:
   /// Keep a single-precision copy of each new factor for solve_single() (from
   /// the next factorize(); off by default).
   void keep_single_precision(bool keep) { keep_single_ = keep; }
-  bool keeps_single_precision() const { return keep_single_; }
+  bool keeps_single_precision() const { return keep_single_ || single_factorization_; }
+  /// From the next factorize(): factorize in single precision only (single_cholesky.hpp),
+  /// on CHOLMOD's symbolic analysis; solve_single() then uses that factor, and no double
+  /// factor exists. The double one is made (CHOLMOD) only when needed, and counted in
+  /// single_fallbacks(): at once if the single factorization meets a pivot that is not
+  /// positive; at the first solve() or cholmod_reference_solve() (the mixed solve's
+  /// fallback when its corrections did not converge). From then until the next
+  /// factorize() the single copy is the double factor rounded, as with
+  /// keep_single_precision(): a matrix that defeated the float factor once is solved
+  /// the way the double-factor mixed mode solves it.
+  void set_single_factorization(bool single) { single_factorization_ = single; }
+  bool single_factorization() const { return single_factorization_; }
+  /// Double factorizations made in single-factorization mode (see set_single_factorization).
+  std::int64_t single_fallbacks() const { return single_fallbacks_; }
+  /// Of those, the ones a pivot failure of the single factorization caused.
+  std::int64_t single_pivot_failures() const { return single_pivot_failures_; }
+  /// Whether the current factor has its double values (always outside single mode).
+  bool has_double_factor() const { return ready() && double_current_; }
   /// x ~ A^-1 b by the single-precision copy (about 7 significant digits; see
   /// SupernodalSolve::solve_single), bit-identical on one thread and two.
   void solve_single(const double* b, double* x);
@@ -84,6 +94,11 @@ public:
   double factor_nonzeros() const;
 
 private:
+  /// CHOLMOD's numeric factorization of `a` on the current analysis; throws if not definite.
+  void factorize_double(const LowerCsc& a, double* factorization_seconds);
+  /// The double factor for solve(), made now in single mode (counted) if missing.
+  void ensure_double_factor();
+
   cholmod_common_struct* common_ = nullptr;
   cholmod_factor_struct* factor_ = nullptr;
   cholmod_dense_struct* x_ = nullptr;
@@ -92,6 +107,11 @@ private:
   int n_ = 0;
   bool factored_ = false;
   bool keep_single_ = false;
+  bool single_factorization_ = false;
+  bool double_current_ = false; ///< factor_'s values are the current matrix's factor
+  LowerCsc matrix_;             ///< the factorized matrix, single mode only (its fallback)
+  SingleValues single_work_;    ///< the single factorization's values, CHOLMOD's layout
+  std::int64_t single_fallbacks_ = 0, single_pivot_failures_ = 0;
   std::vector<int> pattern_start_, pattern_row_; ///< pattern of the analysed matrix
   double metis_flops_per_unknown_ = 0;           ///< of the last METIS analysis
   std::int64_t analyses_ = 0, metis_orderings_ = 0;

@@ -25,6 +25,9 @@ struct FluidParams {
   /// most solve_tolerance.
   bool mixed_precision_solve = true;
   double solve_tolerance = 1e-8;
+  /// [fluid] factorization: false ("double", CHOLMOD) or true ("single": the float32
+  /// supernodal factorization of single_cholesky.hpp, the double one only as a fallback).
+  bool single_factorization = false;
   /// [fluid] conductance_clamp: false ("none", the published model) or true ("yade":
   /// YADE's clampKValues, every throat conductance into [min, max] ratio x globalK).
   bool yade_conductance_clamp = false;
@@ -55,6 +58,12 @@ inline void declare_keys(Keys& k, FluidParams& p) {
            "factor; \"double\": one double-precision substitution per fluid step");
   k.number("solve_tolerance", p.solve_tolerance, "–", {0, 1e-6, false, true},
            "componentwise backward error the mixed solve reaches");
+  k.choice("factorization", p.single_factorization, "double", "single",
+           "\"single\": factorize in float32 only (about half the time; needs solve_precision = "
+           "\"mixed\"), the double factor made only when the corrections do not converge or a "
+           "float pivot fails (counted); \"double\": CHOLMOD in double");
+  k.check(!p.single_factorization || p.mixed_precision_solve, "factorization",
+          "\"single\" needs solve_precision = \"mixed\"", nullptr);
   k.choice("conductance_clamp", p.yade_conductance_clamp, "none", "yade",
            "\"none\": the conductances as published (Chareyre et al. 2012); \"yade\": YADE's "
            "clampKValues, every throat conductance into [min, max] ratio × the mean");

@@ -189,7 +189,7 @@ CarriedOrder carried_order(const PoreNetwork& old, const std::vector<double>& or
 
 struct FactorTimes {
   double assembly = 0, analysis = 0, factorization = 0;
-  std::int64_t analyses = 0, metis_orderings = 0;
+  std::int64_t analyses = 0, metis_orderings = 0, double_factorizations = 0;
 };
 
 /// Assembles and factorizes the fluid step's system (storage V_f / (K_f dt)) on `net` with
@@ -202,9 +202,11 @@ std::vector<double> factorize_system(PressureSolver& solver, const PoreNetwork& 
   for (std::size_t c = 0; c < storage.size(); ++c)
     storage[c] = net.fluid_volume[c] / (bulk_modulus * dt);
   const std::int64_t analyses = solver.analyses(), metis = solver.metis_orderings();
+  const std::int64_t fallbacks = solver.factorization_fallbacks();
   solver.prepare(net, storage, dirichlet, -1, &t.assembly, &t.analysis, &t.factorization, order);
   t.analyses += solver.analyses() - analyses;
   t.metis_orderings += solver.metis_orderings() - metis;
+  t.double_factorizations += solver.factorization_fallbacks() - fallbacks;
   std::vector<double> ranks = solver.elimination_order();
   for (double& r : ranks)
     if (r < 0) r = std::numeric_limits<double>::quiet_NaN();
@@ -218,11 +220,14 @@ void add_factor_times(PfvTimings& t, const FactorTimes& f) {
   t.remesh_seconds += f.assembly + f.analysis + f.factorization;
   t.analyses += f.analyses;
   t.metis_orderings += f.metis_orderings;
+  t.double_factorizations += f.double_factorizations;
 }
 
 std::unique_ptr<PressureSolver> new_solver(const FluidParams& p, double metis_flops_per_unknown) {
   auto solver = std::make_unique<PressureSolver>();
-  solver->set_precision({p.mixed_precision_solve, p.solve_tolerance});
+  SolvePrecision precision{p.mixed_precision_solve, p.solve_tolerance};
+  precision.single_factorization = p.single_factorization;
+  solver->set_precision(precision);
   solver->set_metis_flops_per_unknown(metis_flops_per_unknown);
   return solver;
 }
@@ -301,7 +306,9 @@ std::string solve_precision_summary(const FluidParams& p, const PfvTimings& t) {
                 "fallbacks",
                 t.fluid_steps > 0 ? double(t.single_corrections) / double(t.fluid_steps) : 0.0,
                 static_cast<long long>(t.double_fallbacks));
-  return text;
+  if (!p.single_factorization) return text;
+  return std::string(text) + ", single-precision factorization (" +
+         std::to_string(t.double_factorizations) + " double factorizations)";
 }
 
 std::string remesh_lag_summary(const FluidParams& p, const PfvTimings& t) {
@@ -616,7 +623,9 @@ void PfvEffect::before_forces(Scene& scene) {
 #pragma omp parallel for schedule(static) if (cells >= min_parallel_items())
   for (std::int64_t c = 0; c < cells; ++c)
     volume_rate_[c] = (volume_now_[c] - last_volume_[c]) / dt;
+  const std::int64_t double_factorizations = solver_->factorization_fallbacks();
   solver_->solve(network_, pressure_, volume_rate_, boundary_, pressure_);
+  timings_.double_factorizations += solver_->factorization_fallbacks() - double_factorizations;
   timings_.single_corrections += solver_->last_corrections();
   timings_.double_fallbacks += solver_->last_fell_back() ? 1 : 0;
   double sum = 0; // finite unless some pressure is not

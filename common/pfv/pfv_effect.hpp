@@ -80,6 +80,7 @@ struct PfvTimings {
   std::int64_t steps = 0;
   std::int64_t single_corrections = 0; ///< mixed-precision solve: corrections, all fluid steps
   std::int64_t double_fallbacks = 0;   ///< mixed-precision solve: steps that needed a double solve
+  std::int64_t double_factorizations = 0; ///< [fluid] factorization "single": its fallbacks
   double remesh_total() const {
     return triangulation + geometry + assembly + analysis + factorization;
   }

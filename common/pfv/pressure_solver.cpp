@@ -121,6 +121,7 @@ void PressureSolver::prepare(const PoreNetwork& net, std::span<const double> sto
   }
   if (assembly_seconds) *assembly_seconds += seconds_since(t0);
   factor_.keep_single_precision(precision_.mixed);
+  factor_.set_single_factorization(precision_.mixed && precision_.single_factorization);
   factor_.factorize(a, analysis_seconds, factorization_seconds, given.empty() ? nullptr : &given);
 
   if (precision_.mixed) build_elimination_rows(net, diag);

@@ -39,6 +39,13 @@ struct SolvePrecision {
   bool mixed = false;
   double tolerance = 1e-8;
   int max_corrections = 2;
+  /// Mixed mode only: factorize in single precision only (CholeskyFactor::
+  /// set_single_factorization), about half the double factorization's time. The
+  /// corrections then use that factor; when they do not reach `tolerance` in
+  /// `max_corrections`, or the float factorization meets a pivot that is not positive,
+  /// the double factor is made (counted in factorization_fallbacks()) and serves the
+  /// double substitution and, until the next prepare(), the corrections.
+  bool single_factorization = false;
 };
 
 class PressureSolver {
@@ -49,6 +56,8 @@ public:
   /// double substitution, and its backward error (mixed mode only).
   int last_corrections() const { return last_corrections_; }
   bool last_fell_back() const { return last_fell_back_; }
+  /// Double factorizations the single-factorization mode needed so far (see SolvePrecision).
+  std::int64_t factorization_fallbacks() const { return factor_.single_fallbacks(); }
   double last_backward_error() const { return last_backward_error_; }
 
   /// Assembles and factorizes. storage[c] = zeta_c (m^3/Pa per fluid step, may

@@ -88,8 +88,11 @@ BlockView<T> block_of(const Supernodes<T>& L, int k) {
   return {start, c, m, true, start + static_cast<std::ptrdiff_t>(c) * (c + 1) / 2, m - c};
 }
 
+/// A supernodal factor: numeric (double), or symbolic only when its values are elsewhere
+/// (the single-precision factorization's).
 void check_supernodal(const cholmod_factor& f) {
-  if (!f.is_super || f.xtype != CHOLMOD_REAL || f.itype != CHOLMOD_INT)
+  if (!f.is_super || (f.xtype != CHOLMOD_REAL && f.xtype != CHOLMOD_PATTERN) ||
+      f.itype != CHOLMOD_INT)
     throw NumericalError("pfv: the pressure factor is not a real supernodal factor");
 }
 
@@ -348,8 +351,19 @@ void SupernodalSolve::Workspace<T>::resize(int n, std::size_t widest) {
 }
 
 void SupernodalSolve::setup_single(const cholmod_factor& factor) {
+  if (factor.xtype != CHOLMOD_REAL || !factor.x)
+    throw NumericalError("pfv: single-precision copy of a factor without values");
+  pack_single(factor, static_cast<const double*>(factor.x));
+}
+
+void SupernodalSolve::setup_single(const cholmod_factor& factor, const float* values) {
+  pack_single(factor, values);
+}
+
+template <typename T>
+void SupernodalSolve::pack_single(const cholmod_factor& factor, const T* values) {
   check_setup(factor);
-  const auto L = supernodes_of(factor, static_cast<const double*>(factor.x));
+  const auto L = supernodes_of(factor, values);
   // Packed: per supernode, the lower triangle of its diagonal block column by column
   // (column j from row j), then its rows below as an (m - c) x c column-major block,
   // at the offsets setup() made.
@@ -358,14 +372,14 @@ void SupernodalSolve::setup_single(const cholmod_factor& factor) {
       L.count, L.super, L.pi, L.px, L.s, single_values_.data(), packed_start_.data()};
 #pragma omp parallel for schedule(dynamic, 64) if (n_ >= min_parallel_items())
   for (int k = 0; k < L.count; ++k) {
-    const BlockView<double> from = block_of(L, k);
+    const BlockView<T> from = block_of(L, k);
     const BlockView<float> to = block_of(packed, k);
     for (int j = 0; j < from.c; ++j) {
-      const double* a = from.diagonal(j);
+      const T* a = from.diagonal(j);
       float* b = const_cast<float*>(to.diagonal(j));
       for (int i = j; i < from.c; ++i)
         b[i] = static_cast<float>(a[i]);
-      const double* below = from.below + static_cast<std::ptrdiff_t>(j) * from.ld;
+      const T* below = from.below + static_cast<std::ptrdiff_t>(j) * from.ld;
       float* into = const_cast<float*>(to.below) + static_cast<std::ptrdiff_t>(j) * to.ld;
       for (int i = 0; i < from.m - from.c; ++i)
         into[i] = static_cast<float>(below[i]);

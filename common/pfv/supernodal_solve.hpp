@@ -36,6 +36,9 @@ public:
   /// upper triangles of the diagonal blocks that CHOLMOD stores (a fifth of its values
   /// at the paper's size): every sweep then reads one contiguous stream.
   void setup_single(const cholmod_factor_struct& factor);
+  /// The same from single-precision values in CHOLMOD's layout (the factorization of
+  /// single_cholesky.hpp on the factor's symbolic analysis).
+  void setup_single(const cholmod_factor_struct& factor, const float* values);
   /// Frees the single-precision copy (before a new factorization: it would be
   /// stale, and the factorization's peak memory need not hold it too).
   void release_single();
@@ -45,6 +48,8 @@ public:
   void solve_single(const cholmod_factor_struct& factor, const double* b, double* x);
   /// The same with b and x in the factor's elimination order (no permutation).
   void solve_single_permuted(const cholmod_factor_struct& factor, const double* b, double* x);
+  /// Supernodes of subtree set 0, set 1 (s = 0, 1) and the top (s = 2), ascending.
+  const std::vector<std::int32_t>& set(int s) const { return set_[s]; }
   /// Share of the factor's values in the serial top part (diagnostic).
   double top_share() const { return top_share_; }
   /// Values a sweep reads: the factor's less the upper triangles of its diagonal blocks,
@@ -69,6 +74,8 @@ private:
   void sweep(const cholmod_factor_struct& factor, const T* values, const std::int64_t* packed_start,
              Workspace<T>& w) const;
   void check_setup(const cholmod_factor_struct& factor) const;
+  template <typename T>
+  void pack_single(const cholmod_factor_struct& factor, const T* values);
   /// The single-precision substitution; b and x in elimination order when perm is null.
   void single(const cholmod_factor_struct& factor, const double* b, double* x, const int* perm);
 

@@ -1,0 +1,262 @@
+// The single-precision factorization (pfv/single_cholesky.hpp): a float32
+// supernodal Cholesky on CHOLMOD's symbolic analysis, feeding the mixed solve's
+// corrections, with the double factor made only when the float one fails.
+#include "core/errors.hpp"
+#include "packings.hpp"
+#include "pfv/cholesky_factor.hpp"
+#include "pfv/pore_network_builder.hpp"
+#include "pfv/pressure_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <omp.h>
+#include <random>
+
+namespace gouge::pfv {
+namespace {
+
+/// The paper's fluid on a 1,500-sphere packing (as mixed_precision_solve_test): water
+/// storage at the paper's time step, the bottom plate at 1 MPa, the top closed, and
+/// pressures a step old (a smooth profile plus noise) with random volume rates.
+struct Problem {
+  PoreNetwork net;
+  std::vector<double> storage, old_pressure, volume_rate;
+  PressureBoundary bc;
+};
+
+Problem make_problem() {
+  testing::RandomPackingSpec spec;
+  spec.count = 1500;
+  spec.cell = 1.1e-3;
+  const Scene s = testing::random_packing(spec);
+  Problem p;
+  p.net = build_pore_network(mesh_frame_of(s), {});
+  const std::size_t nc = p.net.cell_count();
+  const double dt = 2.7e-8, bulk_modulus = 2.2e9;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  p.storage.resize(nc);
+  p.old_pressure.resize(nc);
+  p.volume_rate.resize(nc);
+  const double height = s.gap();
+  for (std::size_t c = 0; c < nc; ++c) {
+    p.storage[c] = p.net.fluid_volume[c] / (bulk_modulus * dt);
+    const double y = std::clamp(p.net.centre[c].y() / height, 0.0, 1.0);
+    p.old_pressure[c] = 1e6 * (1 - y) * (1 - y) + 1e3 * u(rng);
+    p.volume_rate[c] = 1e-3 * p.net.fluid_volume[c] * u(rng);
+  }
+  p.bc.plate_dirichlet = {true, false};
+  p.bc.plate_pressure = {1e6, 0};
+  return p;
+}
+
+constexpr SolvePrecision kSingleFactor{true, 1e-8, 2, true};
+
+/// Runs `f` with `threads` OpenMP threads and every loop on its parallel path.
+template <typename F>
+void with_threads(int threads, F&& f) {
+  const int saved = omp_get_max_threads();
+  setenv("GOUGE_MIN_PARALLEL_ITEMS", "1", 1);
+  omp_set_num_threads(threads);
+  f();
+  omp_set_num_threads(saved);
+  unsetenv("GOUGE_MIN_PARALLEL_ITEMS");
+}
+
+std::vector<double> random_vector(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> b(n);
+  for (double& v : b)
+    v = u(rng);
+  return b;
+}
+
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0, scale = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    d = std::max(d, std::abs(a[k] - b[k]));
+    scale = std::max(scale, std::abs(b[k]));
+  }
+  return d / scale;
+}
+
+/// Relative difference of the float factor's solve from the double factor's, for a
+/// random right-hand side; `f` in single-factorization mode, `exact` the double solve.
+double single_factor_error(const Problem& p, double storage_scale) {
+  std::vector<double> storage = p.storage;
+  for (double& v : storage)
+    v *= storage_scale;
+  PressureSolver solver, reference;
+  solver.set_precision(kSingleFactor);
+  solver.prepare(p.net, storage, p.bc.plate_dirichlet);
+  reference.set_precision({false});
+  reference.prepare(p.net, storage, p.bc.plate_dirichlet);
+  CholeskyFactor& f = solver.factor();
+  EXPECT_FALSE(f.has_double_factor()) << "single mode made a double factor";
+  const std::vector<double> b = random_vector(static_cast<std::size_t>(f.size()), 11);
+  std::vector<double> single(b.size()), exact(b.size());
+  f.solve_single(b.data(), single.data());
+  EXPECT_EQ(f.single_fallbacks(), 0);
+  reference.factor().solve(b.data(), exact.data());
+  return relative_difference(single, exact);
+}
+
+// The float factor's solve against the double factor's. A float factorization is the
+// exact factor of A + E with |E| <= c u |L||L'| (u = 6e-8), so the solve is off by
+// about kappa(A) u, where kappa(A) is large when the conductances dominate the
+// storage V_f / (K_f dt) on the diagonal (the Schur complements cancel). Water at the
+// paper's step: measured 2.2e-5 (kappa ~ 400); the bound 1e-4 would catch a factor
+// wrong anywhere (an error of order 1). With 1e4 times the storage, A is diagonally
+// dominant (kappa ~ 1): measured 3e-7, bound 2e-6 (30 u), which an error in the float
+// sums beyond round-off would break.
+TEST(SingleFactorization, SolvesLikeTheDoubleFactorToSinglePrecision) {
+  const Problem p = make_problem();
+  const double paper = single_factor_error(p, 1.0);
+  EXPECT_LT(paper, 1e-4);
+  EXPECT_GT(paper, 0.0) << "the single solve should differ from the double one";
+  EXPECT_LT(single_factor_error(p, 1e4), 2e-6);
+}
+
+// solve() needs the double factor, which single mode does not make: it is made at the
+// first call (counted once) and gives the double solve's bits.
+TEST(SingleFactorization, DoubleSolveMakesTheDoubleFactorOnce) {
+  const Problem p = make_problem();
+  PressureSolver solver, reference;
+  solver.set_precision(kSingleFactor);
+  solver.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+  reference.set_precision({false});
+  reference.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+  CholeskyFactor& f = solver.factor();
+  const std::vector<double> b = random_vector(static_cast<std::size_t>(f.size()), 11);
+  std::vector<double> x(b.size()), exact(b.size());
+  reference.factor().solve(b.data(), exact.data());
+  f.solve(b.data(), x.data());
+  f.solve(b.data(), x.data());
+  EXPECT_TRUE(f.has_double_factor());
+  EXPECT_EQ(f.single_fallbacks(), 1);
+  EXPECT_EQ(f.single_pivot_failures(), 0);
+  EXPECT_EQ(x, exact);
+}
+
+// The refinement from the float factor meets the tolerance without the double factor:
+// each correction divides the backward error by about kappa(A) u ~ 1e-6, so two
+// reach 1e-8 from the previous pressures. The pressures then agree with the double
+// solve to 1e-6 of the 1 MPa scale, as the double-factor mixed solve does.
+TEST(SingleFactorization, RefinementMeetsItsToleranceWithoutTheDoubleFactor) {
+  const Problem p = make_problem();
+  std::vector<double> exact(p.net.cell_count()), mixed(p.net.cell_count());
+  PressureSolver reference;
+  reference.set_precision({false});
+  reference.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+  reference.solve(p.net, p.old_pressure, p.volume_rate, p.bc, exact);
+  PressureSolver solver;
+  solver.set_precision(kSingleFactor);
+  solver.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+  solver.solve(p.net, p.old_pressure, p.volume_rate, p.bc, mixed);
+  EXPECT_GE(solver.last_corrections(), 1);
+  EXPECT_FALSE(solver.last_fell_back());
+  EXPECT_LE(solver.last_backward_error(), 1e-8);
+  EXPECT_EQ(solver.factorization_fallbacks(), 0);
+  EXPECT_FALSE(solver.factor().has_double_factor());
+  double d = 0;
+  for (std::size_t c = 0; c < exact.size(); ++c)
+    d = std::max(d, std::abs(mixed[c] - exact[c]));
+  EXPECT_LT(d, 1e-6 * 1e6);
+}
+
+// With no correction allowed the refinement cannot meet its tolerance: the double
+// factor is made (one fallback, counted) and its substitution gives the answer, the
+// same bits as the double solve.
+TEST(SingleFactorization, UnmetToleranceFallsBackToTheDoubleFactor) {
+  const Problem p = make_problem();
+  std::vector<double> exact(p.net.cell_count()), x(p.net.cell_count());
+  PressureSolver reference;
+  reference.set_precision({false});
+  reference.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+  reference.solve(p.net, p.old_pressure, p.volume_rate, p.bc, exact);
+  PressureSolver solver;
+  solver.set_precision({true, 1e-8, 0, true});
+  solver.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+  solver.solve(p.net, p.old_pressure, p.volume_rate, p.bc, x);
+  EXPECT_TRUE(solver.last_fell_back());
+  EXPECT_EQ(solver.factorization_fallbacks(), 1);
+  EXPECT_EQ(x, exact);
+  solver.solve(p.net, p.old_pressure, p.volume_rate, p.bc, x); // the factor is kept
+  EXPECT_EQ(solver.factorization_fallbacks(), 1);
+}
+
+/// A block-diagonal matrix: the identity with a 2 x 2 block [[1, 1], [1, 1 + delta]]
+/// at unknowns (i, i + 1); definite for delta > 0, indefinite for delta < 0.
+LowerCsc identity_with_block(int n, int i, double delta) {
+  LowerCsc a;
+  a.n = n;
+  a.column_start.push_back(0);
+  for (int j = 0; j < n; ++j) {
+    a.row.push_back(j);
+    a.value.push_back(j == i + 1 ? 1.0 + delta : 1.0);
+    if (j == i) {
+      a.row.push_back(i + 1);
+      a.value.push_back(1.0);
+    }
+    a.column_start.push_back(static_cast<int>(a.row.size()));
+  }
+  return a;
+}
+
+// 1 + 1e-10 is 1 in float: the block's second pivot is 0 there, 1e-10 in double. The
+// float factorization reports it, the double factor is made (counted as a pivot
+// failure) and solves the system exactly: x = (1 + 1e10, -1e10) for b = (1, 0).
+TEST(SingleFactorization, PivotFailureFallsBackToTheDoubleFactor) {
+  CholeskyFactor f;
+  f.set_single_factorization(true);
+  const int n = 50, i = 20;
+  f.factorize(identity_with_block(n, i, 1e-10));
+  EXPECT_EQ(f.single_pivot_failures(), 1);
+  EXPECT_EQ(f.single_fallbacks(), 1);
+  EXPECT_TRUE(f.has_double_factor());
+  std::vector<double> b(n, 0.0), x(n);
+  b[i] = 1;
+  f.solve(b.data(), x.data());
+  EXPECT_EQ(f.single_fallbacks(), 1) << "the double factor was made twice";
+  // Conditioned 4e10: the double answer to about 1e-16 x 4e10 relative.
+  EXPECT_NEAR(x[i], 1 + 1e10, 1e10 * 1e-5);
+  EXPECT_NEAR(x[i + 1], -1e10, 1e10 * 1e-5);
+  // The single copy is then the double factor rounded (finite, usable).
+  f.solve_single(b.data(), x.data());
+  EXPECT_TRUE(std::isfinite(x[i]));
+}
+
+// A truly indefinite matrix fails in float and in double: the pivot failure is
+// counted and the double factorization's error is raised, as without single mode.
+TEST(SingleFactorization, IndefiniteMatrixIsCountedAndRefused) {
+  CholeskyFactor f;
+  f.set_single_factorization(true);
+  EXPECT_THROW(f.factorize(identity_with_block(50, 20, -0.5)), NumericalError);
+  EXPECT_EQ(f.single_pivot_failures(), 1);
+  EXPECT_FALSE(f.ready());
+}
+
+// The two subtree sets are factorized side by side, set 1's updates of the top in a
+// buffer of its own: the factor, and so every solve, has the same bits on one thread
+// and two.
+TEST(SingleFactorization, OneThreadAndTwoGiveTheSameBits) {
+  const Problem p = make_problem();
+  std::vector<double> x[2];
+  for (int threads : {1, 2})
+    with_threads(threads, [&] {
+      PressureSolver solver;
+      solver.set_precision(kSingleFactor);
+      solver.prepare(p.net, p.storage, p.bc.plate_dirichlet);
+      CholeskyFactor& f = solver.factor();
+      const std::vector<double> b = random_vector(static_cast<std::size_t>(f.size()), 11);
+      x[threads - 1].resize(b.size());
+      f.solve_single(b.data(), x[threads - 1].data());
+    });
+  EXPECT_EQ(x[0], x[1]) << "the thread count changed the single-precision factor";
+}
+
+} // namespace
+} // namespace gouge::pfv
