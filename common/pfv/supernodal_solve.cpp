@@ -20,6 +20,12 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
 void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
             const int* lda, const float* x, const int* incx, const float* beta, float* y,
             const int* incy);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const double* alpha, const double* a, const int* lda, double* b,
+            const int* ldb);
+void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const float* alpha, const float* a, const int* lda, float* b,
+            const int* ldb);
 }
 
 namespace gouge::pfv {
@@ -40,6 +46,16 @@ void gemv(const char* trans, const int* m, const int* n, float alpha, const floa
           const int* lda, const float* x, float beta, float* y) {
   const int one = 1;
   sgemv_(trans, m, n, &alpha, a, lda, x, &one, &beta, y, &one);
+}
+
+/// b = b a^-1 for the lower-triangular n x n a (b is m x n).
+void trsm_right_lower(int m, int n, const double* a, int lda, double* b, int ldb) {
+  const double one = 1;
+  dtrsm_("R", "L", "N", "N", &m, &n, &one, a, &lda, b, &ldb);
+}
+void trsm_right_lower(int m, int n, const float* a, int lda, float* b, int ldb) {
+  const float one = 1;
+  strsm_("R", "L", "N", "N", &m, &n, &one, a, &lda, b, &ldb);
 }
 
 template <typename T>
@@ -236,6 +252,92 @@ void backward_supernode(const Supernodes<T>& L, int k, T* y, T* work) {
   diagonal_backward(block, y + k1);
 }
 
+/// The top's supernodes in the single-precision copy hold M = [L11^-1; L21 L11^-1]
+/// instead of [L11; L21] (see SupernodalSolve::setup_single): the forward step of
+/// supernode k is then one product [y_k; u] = M y_k, y_k <- y_k, y(rows below) -= u,
+/// and the backward step x_k = M' [y_k; -x(rows below)] (L11^-T (y_k - L21' x_below)).
+/// Each is split in two parts with disjoint outputs: rows r0 .. r1 of M forward, and
+/// columns j0 .. j1 backward. The forward part reads y_k from y and writes y_k's new
+/// values to `solved` (the rows below, in y, are other supernodes' columns); the
+/// backward part reads y_k from y and the rows below from `solved`, and writes x_k there.
+template <typename T>
+void forward_inverse_part(const Supernodes<T>& L, int k, int r0, int r1, T* y, T* solved, T* out) {
+  const int k1 = L.super[k], c = L.super[k + 1] - k1, m = L.pi[k + 1] - L.pi[k];
+  const BlockView<T> block = block_of(L, k);
+  const int* rows = L.s + L.pi[k];
+  const int t1 = std::min(r1, c);
+  if (r0 < t1) {
+    std::fill(out + r0, out + t1, T(0));
+    for (int j = 0; j < t1; ++j) {
+      const T* __restrict col = block.diagonal(j);
+      T* __restrict o = out;
+      const T yj = y[k1 + j];
+      for (int r = std::max(j, r0); r < t1; ++r)
+        o[r] += col[r] * yj;
+    }
+    for (int r = r0; r < t1; ++r)
+      solved[k1 + r] = out[r];
+  }
+  const int b0 = std::max(r0, c) - c, b1 = r1 - c;
+  if (b1 <= b0) return;
+  const int nb = b1 - b0;
+  T* u = out + c + b0;
+  if (static_cast<long>(nb) * c >= kBlasMinValues) {
+    gemv("N", &nb, &c, T(1), block.below + b0, &block.ld, y + k1, T(0), u);
+  } else {
+    std::fill(u, u + nb, T(0));
+    for (int j = 0; j < c; ++j) {
+      const T* __restrict col = block.below + static_cast<std::ptrdiff_t>(j) * block.ld + b0;
+      T* __restrict o = u;
+      const T yj = y[k1 + j];
+      for (int i = 0; i < nb; ++i)
+        o[i] += col[i] * yj;
+    }
+  }
+  for (int i = 0; i < nb; ++i)
+    y[rows[c + b0 + i]] -= u[i];
+  (void)m;
+}
+
+template <typename T>
+void backward_inverse_part(const Supernodes<T>& L, int k, int j0, int j1, const T* y, T* solved,
+                           T* v, T* out) {
+  if (j1 <= j0) return;
+  const int k1 = L.super[k], c = L.super[k + 1] - k1;
+  const int m = L.pi[k + 1] - L.pi[k], below = m - c;
+  const BlockView<T> block = block_of(L, k);
+  const int* rows = L.s + L.pi[k];
+  for (int i = j0; i < c; ++i)
+    v[i] = y[k1 + i];
+  for (int i = c; i < m; ++i)
+    v[i] = solved[rows[i]];
+  const int nj = j1 - j0;
+  if (below > 0 && static_cast<long>(below) * nj >= kBlasMinValues) {
+    gemv("T", &below, &nj, T(1), block.below + static_cast<std::ptrdiff_t>(j0) * block.ld,
+         &block.ld, v + c, T(0), out + j0);
+  } else {
+    for (int j = j0; j < j1; ++j)
+      out[j] = dot(block.below + static_cast<std::ptrdiff_t>(j) * block.ld, v + c, below);
+  }
+  for (int j = j0; j < j1; ++j)
+    solved[k1 + j] = dot(block.diagonal(j) + j, v + j, c - j) - out[j];
+}
+
+/// First index of the second part when items of the given costs are cut in two halves
+/// of about equal cost (the first part the smaller when no cut is exact).
+template <typename F>
+int balanced_cut(int count, F&& cost) {
+  double total = 0;
+  for (int i = 0; i < count; ++i)
+    total += cost(i);
+  double sum = 0;
+  for (int i = 0; i < count; ++i) {
+    sum += cost(i);
+    if (sum >= 0.5 * total) return i + 1;
+  }
+  return count;
+}
+
 } // namespace
 
 void SupernodalSolve::setup(const cholmod_factor& factor) {
@@ -332,7 +434,26 @@ void SupernodalSolve::setup(const cholmod_factor& factor) {
   }
   top_share_ = total > 0 ? top_values / total : 0.0;
   widest_ = std::max<std::size_t>(widest, 1);
-  double_.resize(n_, widest_);
+  // The top's steps for the two-part sweep of the single-precision copy: a large
+  // supernode alone, split in two; a run of small ones (below kTopSplitValues), on part 0.
+  top_steps_.clear();
+  tallest_ = 1;
+  for (std::size_t q = 0; q < set_[2].size(); ++q) {
+    const int k = set_[2][q];
+    const int c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
+    tallest_ = std::max<std::size_t>(tallest_, static_cast<std::size_t>(m));
+    const double values = 0.5 * c * (c + 1.0) + static_cast<double>(m - c) * c;
+    if (values >= kTopSplitValues) {
+      const int rows = balanced_cut(m, [c](int r) { return r < c ? r + 1.0 : double(c); });
+      const int columns = balanced_cut(c, [c, m](int j) { return double(c - j) + (m - c); });
+      top_steps_.push_back({static_cast<int>(q), static_cast<int>(q) + 1, rows, columns});
+    } else if (!top_steps_.empty() && top_steps_.back().row_cut < 0) {
+      top_steps_.back().last = static_cast<int>(q) + 1;
+    } else {
+      top_steps_.push_back({static_cast<int>(q), static_cast<int>(q) + 1, -1, -1});
+    }
+  }
+  double_.resize(n_, widest_, 0);
   release_single();
 }
 
@@ -342,11 +463,14 @@ void SupernodalSolve::release_single() {
 }
 
 template <typename T>
-void SupernodalSolve::Workspace<T>::resize(int n, std::size_t widest) {
+void SupernodalSolve::Workspace<T>::resize(int n, std::size_t widest, std::size_t tallest) {
   y.assign(n, T(0));
+  solved.assign(tallest > 0 ? n : 0, T(0));
   for (int b = 0; b < 2; ++b) {
     buffer[b].assign(n, T(0));
     work[b].assign(widest, T(0));
+    gathered[b].assign(tallest, T(0));
+    product[b].assign(tallest, T(0));
   }
 }
 
@@ -370,9 +494,40 @@ void SupernodalSolve::pack_single(const cholmod_factor& factor, const T* values)
   single_values_.resize(static_cast<std::size_t>(packed_start_.back()));
   const Supernodes<float> packed{
       L.count, L.super, L.pi, L.px, L.s, single_values_.data(), packed_start_.data()};
+  // The top's supernodes as M = [L11^-1; L21 L11^-1] (see forward_inverse_part), made in
+  // T from a copy of the block: B L11^-1 for B = [I; L21].
+  std::vector<std::int64_t> top_start(set_[2].size() + 1, 0);
+  for (std::size_t q = 0; q < set_[2].size(); ++q) {
+    const int k = set_[2][q];
+    top_start[q + 1] = top_start[q] + static_cast<std::int64_t>(L.pi[k + 1] - L.pi[k]) *
+                                          (L.super[k + 1] - L.super[k]);
+  }
+  std::vector<T> inverse(static_cast<std::size_t>(top_start.back()));
+  std::vector<std::int32_t> inverse_of(L.count, -1);
+  for (std::size_t q = 0; q < set_[2].size(); ++q) {
+    const int k = set_[2][q];
+    const int c = L.super[k + 1] - L.super[k], m = L.pi[k + 1] - L.pi[k];
+    const T* block = values + L.px[k];
+    T* into = inverse.data() + top_start[q];
+    std::vector<T> diagonal(static_cast<std::size_t>(c) * c, T(0));
+    for (int j = 0; j < c; ++j) {
+      for (int i = j; i < c; ++i)
+        diagonal[static_cast<std::size_t>(j) * c + i] =
+            block[static_cast<std::ptrdiff_t>(j) * m + i];
+      for (int i = 0; i < m; ++i)
+        into[static_cast<std::ptrdiff_t>(j) * m + i] =
+            i < c ? T(i == j ? 1 : 0) : block[static_cast<std::ptrdiff_t>(j) * m + i];
+    }
+    trsm_right_lower(m, c, diagonal.data(), c, into, m);
+    inverse_of[k] = static_cast<std::int32_t>(q);
+  }
 #pragma omp parallel for schedule(dynamic, 64) if (n_ >= min_parallel_items())
   for (int k = 0; k < L.count; ++k) {
-    const BlockView<T> from = block_of(L, k);
+    BlockView<T> from = block_of(L, k);
+    if (inverse_of[k] >= 0) { // M, in CHOLMOD's layout
+      const T* block = inverse.data() + top_start[inverse_of[k]];
+      from = {block, from.c, from.m, false, block + from.c, from.m};
+    }
     const BlockView<float> to = block_of(packed, k);
     for (int j = 0; j < from.c; ++j) {
       const T* a = from.diagonal(j);
@@ -385,7 +540,7 @@ void SupernodalSolve::pack_single(const cholmod_factor& factor, const T* values)
         into[i] = static_cast<float>(below[i]);
     }
   }
-  single_.resize(n_, widest_);
+  single_.resize(n_, widest_, tallest_);
 }
 
 template <typename T>
@@ -407,15 +562,82 @@ void SupernodalSolve::sweep(const cholmod_factor& factor, const T* values,
   for (std::int32_t k : set_[2])
     for (int q = L.super[k]; q < L.super[k + 1]; ++q)
       y[q] = (y[q] - w.buffer[0][q]) - w.buffer[1][q];
-  for (std::int32_t k : set_[2])
-    forward_supernode(L, k, y, w.work[0].data(), static_cast<T*>(nullptr), nullptr);
-  // Backward: the top, then the two sets (side by side), each from its roots down.
-  for (auto it = set_[2].rbegin(); it != set_[2].rend(); ++it)
-    backward_supernode(L, *it, y, w.work[0].data());
+  if (packed_start) {
+    sweep_top_by_inverses(factor, values, packed_start, team, w);
+  } else {
+    for (std::int32_t k : set_[2])
+      forward_supernode(L, k, y, w.work[0].data(), static_cast<T*>(nullptr), nullptr);
+    // Backward: the top, then the two sets (side by side), each from its roots down.
+    for (auto it = set_[2].rbegin(); it != set_[2].rend(); ++it)
+      backward_supernode(L, *it, y, w.work[0].data());
+  }
 #pragma omp parallel for schedule(static, 1) num_threads(team)
   for (int s = 0; s < 2; ++s)
     for (auto it = set_[s].rbegin(); it != set_[s].rend(); ++it)
       backward_supernode(L, *it, y, w.work[s].data());
+}
+
+template <typename T>
+void SupernodalSolve::sweep_top_by_inverses(const cholmod_factor& factor, const T* values,
+                                            const std::int64_t* packed_start, int team,
+                                            Workspace<T>& w) const {
+  auto L = supernodes_of(factor, values);
+  L.packed_start = packed_start;
+  T* y = w.y.data();
+  T* solved = w.solved.data();
+  const auto& top = set_[2];
+  // Forward, then backward, one step at a time: both parts of a step, then a barrier.
+  // Part p runs on thread p of two, or both on one thread: the same operations.
+#pragma omp parallel num_threads(team)
+  {
+    const int me = omp_get_thread_num(), threads = omp_get_num_threads();
+    for (const TopStep& step : top_steps_) {
+      for (int part = me; part < 2; part += threads) {
+        T* out = w.product[part].data();
+        if (step.row_cut < 0) {
+          if (part == 0)
+            for (int q = step.first; q < step.last; ++q) {
+              const int k = top[q];
+              forward_inverse_part(L, k, 0, L.pi[k + 1] - L.pi[k], y, solved, out);
+            }
+        } else {
+          const int k = top[step.first];
+          const int m = L.pi[k + 1] - L.pi[k];
+          forward_inverse_part(L, k, part == 0 ? 0 : step.row_cut, part == 0 ? step.row_cut : m, y,
+                               solved, out);
+        }
+      }
+#pragma omp barrier
+    }
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < top.size(); ++q)
+      for (int col = L.super[top[q]]; col < L.super[top[q] + 1]; ++col)
+        y[col] = solved[col];
+    for (auto it = top_steps_.rbegin(); it != top_steps_.rend(); ++it) {
+      const TopStep& step = *it;
+      for (int part = me; part < 2; part += threads) {
+        T* v = w.gathered[part].data();
+        T* out = w.product[part].data();
+        if (step.row_cut < 0) {
+          if (part == 0)
+            for (int q = step.last - 1; q >= step.first; --q) {
+              const int k = top[q];
+              backward_inverse_part(L, k, 0, L.super[k + 1] - L.super[k], y, solved, v, out);
+            }
+        } else {
+          const int k = top[step.first];
+          const int c = L.super[k + 1] - L.super[k];
+          backward_inverse_part(L, k, part == 0 ? 0 : step.column_cut,
+                                part == 0 ? step.column_cut : c, y, solved, v, out);
+        }
+      }
+#pragma omp barrier
+    }
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < top.size(); ++q)
+      for (int col = L.super[top[q]]; col < L.super[top[q] + 1]; ++col)
+        y[col] = solved[col];
+  }
 }
 
 void SupernodalSolve::check_setup(const cholmod_factor& factor) const {

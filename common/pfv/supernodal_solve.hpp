@@ -50,7 +50,14 @@ public:
   void solve_single_permuted(const cholmod_factor_struct& factor, const double* b, double* x);
   /// Supernodes of subtree set 0, set 1 (s = 0, 1) and the top (s = 2), ascending.
   const std::vector<std::int32_t>& set(int s) const { return set_[s]; }
-  /// Share of the factor's values in the serial top part (diagnostic).
+  /// Top supernodes the single-precision sweeps split over two parts (diagnostic).
+  std::size_t top_split_supernodes() const {
+    std::size_t count = 0;
+    for (const TopStep& step : top_steps_)
+      count += step.row_cut >= 0 ? 1 : 0;
+    return count;
+  }
+  /// Share of the factor's values in the top part (diagnostic).
   double top_share() const { return top_share_; }
   /// Values a sweep reads: the factor's less the upper triangles of its diagonal blocks,
   /// the size of the packed single-precision copy (diagnostic).
@@ -63,16 +70,33 @@ public:
 private:
   template <typename T>
   struct Workspace {
-    std::vector<T> y;         ///< permuted right-hand side and solution
-    std::vector<T> buffer[2]; ///< per set: its updates of top rows
-    std::vector<T> work[2];   ///< per set: one supernode's off-diagonal rows
-    void resize(int n, std::size_t widest);
+    std::vector<T> y;           ///< permuted right-hand side and solution
+    std::vector<T> buffer[2];   ///< per set: its updates of top rows
+    std::vector<T> work[2];     ///< per set: one supernode's off-diagonal rows
+    std::vector<T> solved;      ///< the top's solved values (sweep_top_by_inverses)
+    std::vector<T> gathered[2]; ///< per part: a top supernode's right-hand side
+    std::vector<T> product[2];  ///< per part: a top supernode's product
+    void resize(int n, std::size_t widest, std::size_t tallest);
   };
+  /// A step of the top's two-part sweep: supernodes set_[2][first .. last), one split
+  /// in two parts at row row_cut (forward) and column column_cut (backward), or (cuts
+  /// -1) a run of small ones on part 0.
+  struct TopStep {
+    int first, last, row_cut, column_cut;
+  };
+  /// A top supernode below this many values runs on part 0 alone (a barrier costs more
+  /// than splitting it saves).
+  static constexpr double kTopSplitValues = 32768;
   /// Forward and backward sweeps on w.y with the factor's structure and `values`.
   /// packed_start: null for CHOLMOD's layout of `values`, else the packed layout's offsets.
   template <typename T>
   void sweep(const cholmod_factor_struct& factor, const T* values, const std::int64_t* packed_start,
              Workspace<T>& w) const;
+  /// The top of the single-precision copy's sweeps, forward and backward, in two parts
+  /// per step (on two threads, or one: the same bits).
+  template <typename T>
+  void sweep_top_by_inverses(const cholmod_factor_struct& factor, const T* values,
+                             const std::int64_t* packed_start, int team, Workspace<T>& w) const;
   void check_setup(const cholmod_factor_struct& factor) const;
   template <typename T>
   void pack_single(const cholmod_factor_struct& factor, const T* values);
@@ -81,6 +105,8 @@ private:
 
   int n_ = 0;
   std::size_t widest_ = 1;
+  std::size_t tallest_ = 1; ///< rows of the tallest top supernode
+  std::vector<TopStep> top_steps_;
   std::vector<std::int32_t> set_[3];  ///< supernodes of subtree set 0, set 1 and the top, ascending
   std::vector<std::uint8_t> top_col_; ///< per column: 1 if its supernode is in the top
   Workspace<double> double_;
