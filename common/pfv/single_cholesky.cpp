@@ -71,8 +71,9 @@ int potrf_blocked(int c, float* a, int lda) {
   return -1;
 }
 
-/// below = below L11^-T for the (m - c) x c rows under a factorized diagonal block.
-void solve_below(int c, int below, float* block, int m) {
+/// below = below L11^-T for the (m - c) x c rows under a factorized diagonal block, in
+/// `parts` row ranges by BLAS (on up to `team` threads) when large.
+void solve_below(int c, int below, float* block, int m, int parts, int team) {
   if (below == 0) return;
   if (static_cast<long>(below) * c * c < 2 * kBlasMinFlops) {
     for (int j = 0; j < c; ++j) {
@@ -90,8 +91,13 @@ void solve_below(int c, int below, float* block, int m) {
     }
     return;
   }
+  // Rows are independent: in `parts` fixed row ranges (on as many threads as `team`).
   const float one = 1.0f;
-  strsm_("R", "L", "T", "N", &below, &c, &one, block, &m, block + c, &m);
+#pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1)
+  for (int part = 0; part < parts; ++part) {
+    const int r0 = below * part / parts, rows = below * (part + 1) / parts - r0;
+    if (rows > 0) strsm_("R", "L", "T", "N", &rows, &c, &one, block, &m, block + c + r0, &m);
+  }
 }
 
 /// One thread's scratch: an ancestor's update and its row map.
@@ -111,15 +117,17 @@ struct Structure {
 /// Factorizes supernode k (its block assembled and updated by every descendant) and
 /// subtracts its update of each ancestor from that ancestor's block, or, for the
 /// ancestors where `redirect[t]` is set, from `buffer + redirect_offset[t]`.
+/// `parts` > 1 (the top, outside the sets' parallel loop): the rows below and the
+/// ancestors' updates by BLAS in that many fixed row ranges, on up to `team` threads.
 int factor_supernode(const Structure& L, int k, float* values, Scratch& scratch,
                      const std::uint8_t* redirect, const std::int64_t* redirect_offset,
-                     float* buffer) {
+                     float* buffer, int parts = 1, int team = 1) {
   const int k1 = L.super[k], c = L.super[k + 1] - k1;
   const int m = L.pi[k + 1] - L.pi[k], below = m - c;
   float* block = values + L.px[k];
   const int failed = c <= kPanel ? potrf_unblocked(c, block, m) : potrf_blocked(c, block, m);
   if (failed >= 0) return k1 + failed;
-  solve_below(c, below, block, m);
+  solve_below(c, below, block, m, parts, team);
   const int* rows = L.s + L.pi[k];
   for (int i = c; i < m;) {
     // The next ancestor t: rows i .. i_end of this block are columns of t; their
@@ -148,9 +156,13 @@ int factor_supernode(const Structure& L, int k, float* values, Scratch& scratch,
       const float one = 1.0f, zero = 0.0f;
       ssyrk_("L", "N", &ncol, &c, &one, Li, &m, &zero, C.data(), &nrow);
       const int rest = nrow - ncol;
-      if (rest > 0)
-        sgemm_("N", "T", &rest, &ncol, &c, &one, Li + ncol, &m, Li, &m, &zero, C.data() + ncol,
-               &nrow);
+#pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1)
+      for (int part = 0; part < parts; ++part) {
+        const int r0 = rest * part / parts, rows = rest * (part + 1) / parts - r0;
+        if (rows > 0)
+          sgemm_("N", "T", &rows, &ncol, &c, &one, Li + ncol + r0, &m, Li, &m, &zero,
+                 C.data() + ncol + r0, &nrow);
+      }
     }
     // Subtract C from t's block: its row map first (this block's rows are a subset of t's).
     const int t1 = L.super[t], mt = L.pi[t + 1] - L.pi[t];
@@ -263,7 +275,8 @@ int factorize_single(const cholmod_factor& symbolic, const LowerCsc& a,
   }
   decltype(buffer)().swap(buffer);
   for (std::int32_t k : *sets[2]) {
-    const int f = factor_supernode(L, k, values.data(), scratch[0], nullptr, nullptr, nullptr);
+    const int f =
+        factor_supernode(L, k, values.data(), scratch[0], nullptr, nullptr, nullptr, 2, team);
     if (f >= 0) return f;
   }
   return -1;

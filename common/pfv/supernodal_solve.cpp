@@ -503,6 +503,7 @@ void SupernodalSolve::pack_single(const cholmod_factor& factor, const T* values)
                                           (L.super[k + 1] - L.super[k]);
   }
   std::vector<T> inverse(static_cast<std::size_t>(top_start.back()));
+  const int team = n_ >= min_parallel_items() && omp_get_max_threads() >= 2 ? 2 : 1;
   std::vector<std::int32_t> inverse_of(L.count, -1);
   for (std::size_t q = 0; q < set_[2].size(); ++q) {
     const int k = set_[2][q];
@@ -518,7 +519,12 @@ void SupernodalSolve::pack_single(const cholmod_factor& factor, const T* values)
         into[static_cast<std::ptrdiff_t>(j) * m + i] =
             i < c ? T(i == j ? 1 : 0) : block[static_cast<std::ptrdiff_t>(j) * m + i];
     }
-    trsm_right_lower(m, c, diagonal.data(), c, into, m);
+    // Rows are independent: two fixed halves, side by side when two threads are free.
+#pragma omp parallel for schedule(static, 1) num_threads(team) if (team > 1)
+    for (int part = 0; part < 2; ++part) {
+      const int r0 = m * part / 2, rows = m * (part + 1) / 2 - r0;
+      if (rows > 0) trsm_right_lower(rows, c, diagonal.data(), c, into + r0, m);
+    }
     inverse_of[k] = static_cast<std::int32_t>(q);
   }
 #pragma omp parallel for schedule(dynamic, 64) if (n_ >= min_parallel_items())
