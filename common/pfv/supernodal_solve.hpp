@@ -13,7 +13,10 @@
 // supernodes at the paper's size the per-supernode work, not the memory
 // bandwidth, bounds the cost (the loops here, BLAS only for large blocks). A
 // single-precision copy of the values halves what is streamed: the mixed
-// solve's corrections (PressureSolver).
+// solve's corrections (PressureSolver). In that copy the top's supernodes hold
+// [L11^-1; L21 L11^-1], so that each of their steps is one matrix-vector product,
+// cut in two fixed parts that the two threads run side by side (issue 26: the top
+// is 23-37% of the values, and solved by L11 it ran on one thread).
 #pragma once
 
 #include "core/large_blocks.hpp"
