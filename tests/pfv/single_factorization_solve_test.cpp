@@ -2,10 +2,8 @@
 // supernodal Cholesky on CHOLMOD's symbolic analysis, feeding the mixed solve's
 // corrections, with the double factor made only when the float one fails.
 #include "core/errors.hpp"
-#include "packings.hpp"
 #include "pfv/cholesky_factor.hpp"
-#include "pfv/pore_network_builder.hpp"
-#include "pfv/pressure_solver.hpp"
+#include "solve_problem.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,40 +15,9 @@
 namespace gouge::pfv {
 namespace {
 
-/// The paper's fluid on a 1,500-sphere packing (as mixed_precision_solve_test): water
-/// storage at the paper's time step, the bottom plate at 1 MPa, the top closed, and
-/// pressures a step old (a smooth profile plus noise) with random volume rates.
-struct Problem {
-  PoreNetwork net;
-  std::vector<double> storage, old_pressure, volume_rate;
-  PressureBoundary bc;
-};
-
-Problem make_problem() {
-  testing::RandomPackingSpec spec;
-  spec.count = 1500;
-  spec.cell = 1.1e-3;
-  const Scene s = testing::random_packing(spec);
-  Problem p;
-  p.net = build_pore_network(mesh_frame_of(s), {});
-  const std::size_t nc = p.net.cell_count();
-  const double dt = 2.7e-8, bulk_modulus = 2.2e9;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  p.storage.resize(nc);
-  p.old_pressure.resize(nc);
-  p.volume_rate.resize(nc);
-  const double height = s.gap();
-  for (std::size_t c = 0; c < nc; ++c) {
-    p.storage[c] = p.net.fluid_volume[c] / (bulk_modulus * dt);
-    const double y = std::clamp(p.net.centre[c].y() / height, 0.0, 1.0);
-    p.old_pressure[c] = 1e6 * (1 - y) * (1 - y) + 1e3 * u(rng);
-    p.volume_rate[c] = 1e-3 * p.net.fluid_volume[c] * u(rng);
-  }
-  p.bc.plate_dirichlet = {true, false};
-  p.bc.plate_pressure = {1e6, 0};
-  return p;
-}
+using testing::make_problem;
+using testing::Problem;
+using testing::solve;
 
 constexpr SolvePrecision kSingleFactor{true, 1e-8, 2, true};
 
@@ -142,20 +109,14 @@ TEST(SingleFactorization, DoubleSolveMakesTheDoubleFactorOnce) {
 }
 
 // The refinement from the float factor meets the tolerance without the double factor:
-// each correction divides the backward error by about kappa(A) u ~ 1e-6, so two
-// reach 1e-8 from the previous pressures. The pressures then agree with the double
+// each correction divides the backward error by about kappa(A) u (2e-5 here, see
+// above), so two reach 1e-8 from the previous pressures. The pressures then agree with the double
 // solve to 1e-6 of the 1 MPa scale, as the double-factor mixed solve does.
 TEST(SingleFactorization, RefinementMeetsItsToleranceWithoutTheDoubleFactor) {
   const Problem p = make_problem();
-  std::vector<double> exact(p.net.cell_count()), mixed(p.net.cell_count());
-  PressureSolver reference;
-  reference.set_precision({false});
-  reference.prepare(p.net, p.storage, p.bc.plate_dirichlet);
-  reference.solve(p.net, p.old_pressure, p.volume_rate, p.bc, exact);
+  const std::vector<double> exact = solve(p, {false});
   PressureSolver solver;
-  solver.set_precision(kSingleFactor);
-  solver.prepare(p.net, p.storage, p.bc.plate_dirichlet);
-  solver.solve(p.net, p.old_pressure, p.volume_rate, p.bc, mixed);
+  const std::vector<double> mixed = solve(p, kSingleFactor, 1, &solver);
   EXPECT_GE(solver.last_corrections(), 1);
   EXPECT_FALSE(solver.last_fell_back());
   EXPECT_LE(solver.last_backward_error(), 1e-8);
@@ -172,15 +133,9 @@ TEST(SingleFactorization, RefinementMeetsItsToleranceWithoutTheDoubleFactor) {
 // same bits as the double solve.
 TEST(SingleFactorization, UnmetToleranceFallsBackToTheDoubleFactor) {
   const Problem p = make_problem();
-  std::vector<double> exact(p.net.cell_count()), x(p.net.cell_count());
-  PressureSolver reference;
-  reference.set_precision({false});
-  reference.prepare(p.net, p.storage, p.bc.plate_dirichlet);
-  reference.solve(p.net, p.old_pressure, p.volume_rate, p.bc, exact);
+  const std::vector<double> exact = solve(p, {false});
   PressureSolver solver;
-  solver.set_precision({true, 1e-8, 0, true});
-  solver.prepare(p.net, p.storage, p.bc.plate_dirichlet);
-  solver.solve(p.net, p.old_pressure, p.volume_rate, p.bc, x);
+  std::vector<double> x = solve(p, {true, 1e-8, 0, true}, 1, &solver);
   EXPECT_TRUE(solver.last_fell_back());
   EXPECT_EQ(solver.factorization_fallbacks(), 1);
   EXPECT_EQ(x, exact);
