@@ -83,10 +83,12 @@ int main(int argc, char** argv) {
   // (and the single-precision copy holds only that).
   const double values = f.factor_nonzeros(), read = f.substitution().values_read();
   std::printf("%zu unknowns, factor %.3g values stored, %.3g read per sweep (%.0f MB double, "
-              "%.0f MB single) in %zu supernodes, %.0f%% in the top separators; "
+              "%.0f MB single) in %zu supernodes, %.0f%% in the top separators (%zu split "
+              "over two threads); "
               "analysis %.3f s, factorization %.3f s\n",
               n, values, read, read * 8 / 1e6, read * 4 / 1e6, f.substitution().supernodes(),
-              100 * f.substitution().top_share(), analysis, factorization);
+              100 * f.substitution().top_share(), f.substitution().top_split_supernodes(),
+              analysis, factorization);
   std::printf("factorization (median of 3, %d threads): double %.3f s, single %.3f s "
               "(%lld double fallbacks)\n",
               omp_get_max_threads(), double_seconds[1], single_seconds[1],
