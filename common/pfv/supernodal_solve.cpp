@@ -259,7 +259,8 @@ void backward_supernode(const Supernodes<T>& L, int k, T* y, T* work) {
 /// Each is split in two parts with disjoint outputs: rows r0 .. r1 of M forward, and
 /// columns j0 .. j1 backward. The forward part reads y_k from y and writes y_k's new
 /// values to `solved` (the rows below, in y, are other supernodes' columns); the
-/// backward part reads y_k from y and the rows below from `solved`, and writes x_k there.
+/// backward part reads y_k from `solved` and the rows below (its ancestors' x, solved
+/// before it) from y, and writes x_k to y. No part writes what the other reads.
 template <typename T>
 void forward_inverse_part(const Supernodes<T>& L, int k, int r0, int r1, T* y, T* solved, T* out) {
   const int k1 = L.super[k], c = L.super[k + 1] - k1, m = L.pi[k + 1] - L.pi[k];
@@ -300,7 +301,7 @@ void forward_inverse_part(const Supernodes<T>& L, int k, int r0, int r1, T* y, T
 }
 
 template <typename T>
-void backward_inverse_part(const Supernodes<T>& L, int k, int j0, int j1, const T* y, T* solved,
+void backward_inverse_part(const Supernodes<T>& L, int k, int j0, int j1, T* y, const T* solved,
                            T* v, T* out) {
   if (j1 <= j0) return;
   const int k1 = L.super[k], c = L.super[k + 1] - k1;
@@ -308,9 +309,9 @@ void backward_inverse_part(const Supernodes<T>& L, int k, int j0, int j1, const 
   const BlockView<T> block = block_of(L, k);
   const int* rows = L.s + L.pi[k];
   for (int i = j0; i < c; ++i)
-    v[i] = y[k1 + i];
+    v[i] = solved[k1 + i];
   for (int i = c; i < m; ++i)
-    v[i] = solved[rows[i]];
+    v[i] = y[rows[i]];
   const int nj = j1 - j0;
   if (below > 0 && static_cast<long>(below) * nj >= kBlasMinValues) {
     gemv("T", &below, &nj, T(1), block.below + static_cast<std::ptrdiff_t>(j0) * block.ld,
@@ -320,7 +321,7 @@ void backward_inverse_part(const Supernodes<T>& L, int k, int j0, int j1, const 
       out[j] = dot(block.below + static_cast<std::ptrdiff_t>(j) * block.ld, v + c, below);
   }
   for (int j = j0; j < j1; ++j)
-    solved[k1 + j] = dot(block.diagonal(j) + j, v + j, c - j) - out[j];
+    y[k1 + j] = dot(block.diagonal(j) + j, v + j, c - j) - out[j];
 }
 
 /// First index of the second part when items of the given costs are cut in two halves
@@ -615,10 +616,6 @@ void SupernodalSolve::sweep_top_by_inverses(const cholmod_factor& factor, const 
       }
 #pragma omp barrier
     }
-#pragma omp for schedule(static)
-    for (std::size_t q = 0; q < top.size(); ++q)
-      for (int col = L.super[top[q]]; col < L.super[top[q] + 1]; ++col)
-        y[col] = solved[col];
     for (auto it = top_steps_.rbegin(); it != top_steps_.rend(); ++it) {
       const TopStep& step = *it;
       for (int part = me; part < 2; part += threads) {
@@ -637,12 +634,10 @@ void SupernodalSolve::sweep_top_by_inverses(const cholmod_factor& factor, const 
                                 part == 0 ? step.column_cut : c, y, solved, v, out);
         }
       }
+      if (it + 1 != top_steps_.rend()) { // the region's end is the last one's barrier
 #pragma omp barrier
+      }
     }
-#pragma omp for schedule(static)
-    for (std::size_t q = 0; q < top.size(); ++q)
-      for (int col = L.super[top[q]]; col < L.super[top[q] + 1]; ++col)
-        y[col] = solved[col];
   }
 }
 
