@@ -44,6 +44,6 @@ endforeach()
 # a single-node Slurm the test starts and stops itself. Debian's python3 (h5py, tomllib).
 foreach(t spec local slurm)
   add_test(NAME Sweep.${t} COMMAND /usr/bin/python3 -B ${CMAKE_CURRENT_SOURCE_DIR}/sweep/${t}_test.py)
-  set_tests_properties(Sweep.${t} PROPERTIES TIMEOUT 600 ENVIRONMENT
+  set_tests_properties(Sweep.${t} PROPERTIES TIMEOUT 900 ENVIRONMENT
     "GOUGE_BIN_DIR=${CMAKE_BINARY_DIR}/bin;GOUGE_SOURCE_DIR=${CMAKE_SOURCE_DIR};OMP_NUM_THREADS=1;OPENBLAS_NUM_THREADS=1")
 endforeach()

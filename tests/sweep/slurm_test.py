@@ -107,7 +107,10 @@ class SlurmEngine(unittest.TestCase):
                 return "seed = 1\n" in f.read()
         compact = next(d for d in sorted(os.listdir(self.local))
                        if d.startswith("compact-") and seed_1(d))
-        slow = ['"shear.velocity" = 0.005', '"shear.min_strain" = 0.6']
+        # Only the step count ends it: the scene's max_strain (0.6) ended this shear at 0.005
+        # m/s after about 60 s whatever the step count, before the limit on an idle machine.
+        slow = ['"shear.velocity" = 0.005',
+                '"shear.min_strain" = 100.0\n"shear.max_strain" = 100.0']
         probe = os.path.join(self.tmp, "probe.h5")
         def cpu_of_children():
             usage = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -117,7 +120,8 @@ class SlurmEngine(unittest.TestCase):
                     os.path.join(self.local, compact, "config.toml"), "--in",
                     os.path.join(self.local, compact, "compact.h5"), "--out", probe,
                     "--threads", "1", "--quiet", "--set", "shear.velocity=0.005", "--set",
-                    "shear.min_strain=0.6", "--set", f"shear.max_steps={max_steps}"]
+                    "shear.min_strain=100", "--set", "shear.max_strain=100", "--set",
+                    f"shear.max_steps={max_steps}"]
             cpu0 = cpu_of_children()
             subprocess.run(argv, env=ENV, capture_output=True, check=True)
             return cpu_of_children() - cpu0
@@ -126,23 +130,31 @@ class SlurmEngine(unittest.TestCase):
         # the run came out short enough to end before the limit).
         per_step = max((probe_cpu(80000) - probe_cpu(20000)) / 60000, 1e-7)
         steps = int(180 / per_step)
-        text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
-            '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
-            'stages = ["generate", "compact", "shear", "inject"]',
-            'stages = ["generate", "compact", "shear"]').replace(
-            'collect = ["critical_pressure", "mu_ss", "porosity_ss", "tau_ss", "slip"]',
-            'collect = ["mu_ss", "tau_ss"]').replace(
-            '"shear.velocity" = 0.2', slow[0]).replace(
-            '"shear.min_strain" = 0.1', slow[1]).replace(
-            '"shear.max_steps" = 60000', f'"shear.max_steps" = {steps}').replace(
-            "cpus_per_task = 1", 'cpus_per_task = 1\ntime = { shear = "1" }')
-        spec = write(os.path.join(self.tmp, "time-limit.toml"), text)
-        # The uninterrupted run, on the other core meanwhile.
-        reference = subprocess.Popen([os.path.join(BIN, "gouge-sweep"), "run", spec, "--out",
-                                      self.local], env=self.env, stdout=subprocess.PIPE,
-                                     stderr=subprocess.STDOUT, text=True)
-        code, stdout, stderr = self.sweep("run", spec, "--out", self.slurm, "--engine", "slurm",
-                                          "--wait")
+        # The probes' rate is the rate beside whatever else ran then, and the run may go
+        # faster alone: a run that ends before its limit is tried again with three times the
+        # steps (a new spec, so a new instance), at most twice.
+        for scale in (1, 3, 9):
+            text = test_spec_text().replace("seeds = [1, 2]", "seeds = [1]").replace(
+                '"inject.shear_stress_ratio" = [0.6, 0.8]', "").replace(
+                'stages = ["generate", "compact", "shear", "inject"]',
+                'stages = ["generate", "compact", "shear"]').replace(
+                'collect = ["critical_pressure", "mu_ss", "porosity_ss", "tau_ss", "slip"]',
+                'collect = ["mu_ss", "tau_ss"]').replace(
+                '"shear.velocity" = 0.2', slow[0]).replace(
+                '"shear.min_strain" = 0.1', slow[1]).replace(
+                '"shear.max_steps" = 60000', f'"shear.max_steps" = {steps * scale}').replace(
+                "cpus_per_task = 1", 'cpus_per_task = 1\ntime = { shear = "1" }')
+            spec = write(os.path.join(self.tmp, f"time-limit-{scale}.toml"), text)
+            # The uninterrupted run, on the other core meanwhile.
+            reference = subprocess.Popen([os.path.join(BIN, "gouge-sweep"), "run", spec,
+                                          "--out", self.local], env=self.env,
+                                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                         text=True)
+            code, stdout, stderr = self.sweep("run", spec, "--out", self.slurm, "--engine",
+                                              "slurm", "--wait")
+            if code != 0:
+                break
+            reference.communicate()
         self.assertEqual(code, 130, stdout + stderr)
         rows = self.states(spec, self.slurm)
         shear = next(r for r in rows if r["stage"] == "shear")
@@ -151,8 +163,8 @@ class SlurmEngine(unittest.TestCase):
         self.assertTrue(os.path.exists(os.path.join(inst, "shear-resume.h5")))
         self.assertFalse(os.path.exists(os.path.join(inst, "shear.h5")))
         # Resubmitted as a user would, until it is done: each attempt runs 60-90 s before its
-        # limit, so the run's 180 s take two or three more (at most five are allowed).
-        for attempt in range(5):
+        # limit, so the run's 180 s take two or three more (at most six are allowed).
+        for attempt in range(6):
             code, stdout, stderr = self.sweep("run", spec, "--out", self.slurm, "--engine",
                                               "slurm", "--wait")
             if code != 130:
