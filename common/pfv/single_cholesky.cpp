@@ -2,23 +2,12 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "pfv/blas.hpp"
 
 #include <algorithm>
 #include <cholmod.h>
 #include <cmath>
 #include <omp.h>
-
-// The reference BLAS interface (OpenBLAS behind it, one thread: see limit_blas_threads).
-extern "C" {
-void sgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
-            const float* alpha, const float* a, const int* lda, const float* b, const int* ldb,
-            const float* beta, float* c, const int* ldc);
-void ssyrk_(const char* uplo, const char* trans, const int* n, const int* k, const float* alpha,
-            const float* a, const int* lda, const float* beta, float* c, const int* ldc);
-void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
-            const int* n, const float* alpha, const float* a, const int* lda, float* b,
-            const int* ldb);
-}
 
 namespace gouge::pfv {
 

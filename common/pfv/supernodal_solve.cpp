@@ -2,31 +2,18 @@
 
 #include "core/errors.hpp"
 #include "core/parallel.hpp"
+#include "pfv/blas.hpp"
 
 #include <algorithm>
 #include <cholmod.h>
 #include <numeric>
 #include <omp.h>
 
-// The reference BLAS interface (Debian's libblas3 or OpenBLAS behind it): the
-// products with the larger supernodes' off-diagonal blocks. The triangular
+// BLAS (pfv/blas.hpp) takes the products with the larger supernodes' off-diagonal
+// blocks. The triangular
 // diagonal blocks are solved by the loops here: OpenBLAS's trsv takes a lock
 // on its buffer pool at every call, and with two threads calling it side by
 // side the waits made the 2-thread substitution a third slower.
-extern "C" {
-void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
-            const int* lda, const double* x, const int* incx, const double* beta, double* y,
-            const int* incy);
-void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
-            const int* lda, const float* x, const int* incx, const float* beta, float* y,
-            const int* incy);
-void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
-            const int* n, const double* alpha, const double* a, const int* lda, double* b,
-            const int* ldb);
-void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
-            const int* n, const float* alpha, const float* a, const int* lda, float* b,
-            const int* ldb);
-}
 
 namespace gouge::pfv {
 
