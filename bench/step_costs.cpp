@@ -94,8 +94,11 @@ int main(int argc, char** argv) {
       if (!fluid) throw UserError(config + ": [inject] effects: no 'pfv' to time");
       fluid->set_plate_pressure(kBottom, 1e5);
       fluid->set_no_flux(kTop);
+      // The first step records the volumes; the first fluid solve (which assembles and
+      // factorizes) comes solve_interval steps later: both stay out of the timed steps.
       sim.step();
-      sim.step(); // the first fluid step assembles and factorizes
+      while (fluid->timings().fluid_steps < 1)
+        sim.step();
       const double setup = seconds_since(t0);
       const pfv::PfvTimings before = fluid->timings();
       const double coupled = time_steps(sim, steps, "coupled (inject effects)");
