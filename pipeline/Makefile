@@ -32,6 +32,7 @@ BENCH_PACKAGES := yade python3-h5py
 TIDY_PACKAGES := clang-tidy
 
 .PHONY: all deps bench-deps build test tidy generate compact shear inject post clean-run bench-yade \
+        bench-yade-coupled \
         study sweep
 all: post
 
@@ -176,4 +177,11 @@ YADE_FLAGS      ?=
 root_path = $(abspath $(if $(filter /%,$(1)),$(1),$(ROOT)/$(1)))
 bench-yade: bench-deps build
 	/usr/bin/python3 $(ROOT)/bench/yade/compare.py $(call root_path,$(YADE_CHECKPOINT)) \
+	  --config $(call root_path,$(YADE_CONFIG)) --threads $(YADE_THREADS) --bin $(BIN) $(YADE_FLAGS)
+
+# Coupled steps over windows that hold remeshes, each program with and without its
+# background remesh, alternated (bench/yade/compare_coupled.py; docs/performance.md):
+#   make -C pipeline bench-yade-coupled [YADE_FLAGS="--interval 600 --window 1200 --lag 200"]
+bench-yade-coupled: bench-deps build
+	/usr/bin/python3 $(ROOT)/bench/yade/compare_coupled.py $(call root_path,$(YADE_CHECKPOINT)) \
 	  --config $(call root_path,$(YADE_CONFIG)) --threads $(YADE_THREADS) --bin $(BIN) $(YADE_FLAGS)

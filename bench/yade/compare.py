@@ -32,7 +32,7 @@ import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.abspath(os.path.join(HERE, "..", "..", ".."))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 
 # Published / measured YADE 2023.02a figures on this kind of 2-core machine (the issues).
 YADE_REFERENCE = {"dem_steps_per_s": 33.0, "remesh_s": 4.9, "fluid_ms": 57.0,

@@ -29,6 +29,7 @@ import numpy as np
 from yade import *  # noqa: F401,F403  O, Vector3, Matrix3, the engines
 from yade.minieigenHP import Matrix3, Vector3
 from yade.utils import box, sphere
+from yade.wrapper import PeriodicFlowEngine
 
 # Collision masks: bit 1 shared by everything; bit 2 bottom plate and its glued
 # particles; bit 4 top plate and its glued particles. Pairs sharing bit 2 or 4 do not
@@ -144,6 +145,28 @@ def build(checkpoint, config):
         "step": ck["step"], "dt": O.dt, "cfg": cfg, "count": len(rad),
         "thickness": thickness, "r_max": float(rad.max()),
     }
+
+
+def add_flow_engine(s, interval, multithread):
+    """Inserts before NewtonIntegrator a PeriodicFlowEngine with the config's [fluid]
+    viscosity and bulk modulus, a remesh every `interval` steps (defTolerance 0: no
+    deformation trigger), an imposed pressure (0) on the bottom plate and no flux through
+    the top one. Dead until the caller sets flow.dead = False. multithread = True builds
+    each new mesh and its factor in YADE's background thread (Caulk et al. 2020)."""
+    fluid_cfg = s["cfg"].get("fluid", {})
+    flow = PeriodicFlowEngine(
+        label="flow", dead=True,
+        viscosity=float(fluid_cfg.get("viscosity", 1e-3)),
+        fluidBulkModulus=float(fluid_cfg.get("bulk_modulus", 2.2e9)),
+        meshUpdateInterval=interval, defTolerance=0, multithread=multithread, useSolver=3,
+        # Periodic images within two diameters of the x and z faces (the default, 0.06,
+        # is in metres: it would copy every sphere of this mm-sized cell 26 times).
+        duplicateThreshold=4 * s["r_max"],
+        wallIds=[-1, -1, s["bottom"], s["top"], -1, -1], wallThickness=s["thickness"],
+        boundaryUseMaxMin=[0, 0, 0, 0, 0, 0],
+        bndCondIsPressure=[0, 0, 1, 0, 0, 0], bndCondValue=[0, 0, 0, 0, 0, 0])
+    O.engines = O.engines[:-1] + [flow] + O.engines[-1:]
+    return flow
 
 
 def plate_stress(s):

@@ -23,7 +23,6 @@ sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 import gouge_scene  # noqa: E402
 from yade import O, timing  # noqa: E402
-from yade.wrapper import PeriodicFlowEngine  # noqa: E402
 
 a = gouge_scene.args("usage: yade -n -x yade_pfv.py CHECKPOINT.h5 CONFIG.toml [STEPS] [DRY_STEPS]",
                      2)
@@ -31,20 +30,8 @@ steps = int(a[2]) if len(a) > 2 else 20
 dry_steps = int(a[3]) if len(a) > 3 else 50
 
 s = gouge_scene.build(a[0], a[1])
-fluid_cfg = s["cfg"].get("fluid", {})
-interval = int(fluid_cfg.get("remesh_interval", 1000))
-flow = PeriodicFlowEngine(
-    label="flow", dead=True,
-    viscosity=float(fluid_cfg.get("viscosity", 1e-3)),
-    fluidBulkModulus=float(fluid_cfg.get("bulk_modulus", 2.2e9)),
-    meshUpdateInterval=interval, defTolerance=0, multithread=False, useSolver=3,
-    # Periodic images within two diameters of the x and z faces (the default, 0.06, is in
-    # metres: it would copy every sphere of this mm-sized cell 26 times, y included).
-    duplicateThreshold=4 * s["r_max"],
-    wallIds=[-1, -1, s["bottom"], s["top"], -1, -1], wallThickness=s["thickness"],
-    boundaryUseMaxMin=[0, 0, 0, 0, 0, 0],
-    bndCondIsPressure=[0, 0, 1, 0, 0, 0], bndCondValue=[0, 0, 0, 0, 0, 0])
-O.engines = O.engines[:-1] + [flow] + O.engines[-1:]  # before NewtonIntegrator
+interval = int(s["cfg"].get("fluid", {}).get("remesh_interval", 1000))
+flow = gouge_scene.add_flow_engine(s, interval, multithread=False)
 print("yade-pfv: %d particles from %s (stage %s), dt = %.3e s, %d threads" %
       (s["count"], a[0], s["stage"], s["dt"], O.numThreads), flush=True)
 
