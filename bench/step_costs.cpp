@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
       timed.lag_wait_seconds -= before.lag_wait_seconds;
       timed.early_switches -= before.early_switches;
       timed.back_to_back_remeshes -= before.back_to_back_remeshes;
+      timed.lag_step_loop_seconds -= before.lag_step_loop_seconds;
       if (cfg.fluid.remesh_lag > 0)
         std::printf("  %s\n", pfv::remesh_lag_summary(cfg.fluid, timed).c_str());
       std::printf("  factor: %.3g non-zeros, %.0f%% of them in the top separators (one thread)\n",

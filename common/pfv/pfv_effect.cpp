@@ -326,14 +326,15 @@ std::string solve_precision_summary(const FluidParams& p, const PfvTimings& t) {
 
 std::string remesh_lag_summary(const FluidParams& p, const PfvTimings& t) {
   if (p.remesh_lag == 0) return "";
-  char text[200];
+  char text[300];
   std::snprintf(text, sizeof text,
                 "remeshes switched %lld steps after their snapshot: %lld, %lld waited for their "
-                "build (%.3f s), %lld brought forward, %lld due again at their switch",
+                "build (%.3f s), %lld brought forward, %lld due again at their switch; %.3f s "
+                "of the step loop at the snapshots and switches",
                 static_cast<long long>(p.remesh_lag), static_cast<long long>(t.lagged_remeshes),
                 static_cast<long long>(t.lag_waits), t.lag_wait_seconds,
                 static_cast<long long>(t.early_switches),
-                static_cast<long long>(t.back_to_back_remeshes));
+                static_cast<long long>(t.back_to_back_remeshes), t.lag_step_loop_seconds);
   return text;
 }
 
@@ -497,6 +498,7 @@ bool PfvEffect::remesh(const Scene& scene) {
 }
 
 void PfvEffect::start_remesh(const Scene& scene, double dt, bool by_deformation) {
+  const auto t0 = std::chrono::steady_clock::now();
   auto job = std::make_unique<RemeshJob>();
   job->snapshot_step = scene.clock.step;
   job->switch_step = scene.clock.step + params_.remesh_lag;
@@ -509,6 +511,7 @@ void PfvEffect::start_remesh(const Scene& scene, double dt, bool by_deformation)
   job->dt = dt;
   job_ = std::move(job);
   launch_remesh();
+  timings_.lag_step_loop_seconds += seconds_since(t0);
 }
 
 void PfvEffect::launch_remesh() {
@@ -530,6 +533,13 @@ void PfvEffect::launch_remesh() {
 bool PfvEffect::finish_remesh(const Scene& scene) {
   const std::unique_ptr<RemeshJob> job = std::move(job_);
   if (job->join(&timings_.lag_wait_seconds)) ++timings_.lag_waits;
+  const auto t0 = std::chrono::steady_clock::now();
+  // The switch's own time, counted on every return below (the failures included).
+  struct AddOnExit {
+    double& total;
+    std::chrono::steady_clock::time_point start;
+    ~AddOnExit() { total += seconds_since(start); }
+  } count_switch{timings_.lag_step_loop_seconds, t0};
   const std::int64_t step = scene.clock.step;
   if (job->error) try {
       std::rethrow_exception(job->error);

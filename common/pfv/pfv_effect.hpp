@@ -76,6 +76,10 @@ struct PfvTimings {
   double lag_wait_seconds = 0;
   std::int64_t early_switches = 0;
   std::int64_t back_to_back_remeshes = 0;
+  /// The step loop's own seconds on lagged remeshes, waits excluded: the snapshots and
+  /// thread starts (with one thread, the whole builds) and the switches to the new mesh.
+  /// The remesh's share of the critical path when no switch waits.
+  double lag_step_loop_seconds = 0;
   std::int64_t fluid_steps = 0;
   std::int64_t steps = 0;
   std::int64_t single_corrections = 0; ///< mixed-precision solve: corrections, all fluid steps
