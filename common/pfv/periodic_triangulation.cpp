@@ -75,7 +75,8 @@ std::int64_t triangulations_built() {
   return g_triangulations.load();
 }
 
-PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin) {
+PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin,
+                                  double plate_sphere_factor) {
   ++g_triangulations;
   const double margin = std::min(image_margin, std::min(frame.cell_size.x(), frame.cell_size.z()));
   const std::size_t n = frame.position.size();
@@ -105,7 +106,7 @@ PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin) {
       }
   }
   const double extent = std::max({lx, lz, frame.plate_y[kTop] - frame.plate_y[kBottom]});
-  const double big = kPlateSphereFactor * extent;
+  const double big = plate_sphere_factor * extent;
   add(MeshVertex{kBottomPlateIndex, 0, 0}, Vec3(0.5 * lx, frame.plate_y[kBottom] - big, 0.5 * lz),
       big * big);
   add(MeshVertex{kTopPlateIndex, 0, 0}, Vec3(0.5 * lx, frame.plate_y[kTop] + big, 0.5 * lz),

@@ -22,9 +22,16 @@ inline constexpr double kPlateSphereFactor = 1e4;
 /// Triangulates the spheres of `frame` (positions in [0, L) along x and z, or
 /// close to it). Images are inserted for spheres within `image_margin` (at most
 /// one period) of a periodic face. A real cell's facet whose neighbour has no
-/// real counterpart (margin too small for the local cell size) is counted in
-/// PoreTopology::unmatched_facets; the caller retries with a larger margin.
-PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin);
+/// real counterpart is counted in PoreTopology::unmatched_facets. Either the margin
+/// is too small for the local cell size, or a plate cell was decided one way in a
+/// real cell and the other way in its image. A plate sphere is not periodic: its
+/// surface's slope changes by L / R over a period L, so the two copies of a seam see
+/// the plate tilted by L / R against each other (1e-4 rad with the default factor). A
+/// group of glued particles that close to co-spherical with the plate stays so for as
+/// long as the layer creeps. The caller retries with a larger margin and a larger
+/// `plate_sphere_factor` (flatter plates: R = factor x the sample's extent).
+PoreTopology triangulate_periodic(const MeshFrame& frame, double image_margin,
+                                  double plate_sphere_factor = kPlateSphereFactor);
 
 /// How many triangulations this process has built (a dry scene must build none).
 std::int64_t triangulations_built();

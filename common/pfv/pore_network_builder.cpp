@@ -198,10 +198,13 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
   const double period = std::min(frame.cell_size.x(), frame.cell_size.z());
   const double box = layer_volume(frame);
   std::string why;
+  // Each attempt after the first also makes the plate spheres 30 times flatter (see
+  // triangulate_periodic): a fixed sequence, so that a rebuild stays deterministic.
+  double plate_factor = kPlateSphereFactor;
   for (int attempt = 0; attempt < 5; ++attempt) {
     const auto t0 = std::chrono::steady_clock::now();
     PoreNetwork net;
-    net.topology = triangulate_periodic(frame, margin);
+    net.topology = triangulate_periodic(frame, margin, plate_factor);
     if (times) times->triangulation += seconds_since(t0);
     if (net.topology.unmatched_facets == 0) {
       const auto t1 = std::chrono::steady_clock::now();
@@ -220,8 +223,8 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
       why =
           std::to_string(net.topology.unmatched_facets) + " facets without a periodic counterpart";
     }
-    if (margin >= period) break;
     margin = std::min(1.5 * margin, period);
+    plate_factor *= 30;
   }
   throw NumericalError("pfv: cannot build a periodic pore network (" + why + ", image margin " +
                        std::to_string(margin) + " m)");

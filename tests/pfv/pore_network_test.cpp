@@ -1,10 +1,12 @@
 // The pore partition and its geometry on a dense random packing and a lattice.
 #include "packings.hpp"
+#include "pfv/periodic_triangulation.hpp"
 #include "pfv/pore_geometry.hpp"
 #include "pfv/pore_network_builder.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -109,6 +111,25 @@ TEST(PoreNetwork, CubicLatticeIsTriangulatedConsistently) {
     EXPECT_TRUE(std::isfinite(k));
     EXPECT_GE(k, 0.0);
   }
+}
+
+// The plates are two huge spheres, which are not periodic: the two copies of a seam
+// see a plate tilted by L / R against each other, and a configuration near
+// co-spherical with the plate can then be triangulated one way in a real cell and
+// the other way in its image (a facet without a periodic counterpart). That ended a
+// paper-size injection (glued particles resting on the top plate through a slow
+// creep); the builder retries with flatter plates. Here the random packing is
+// triangulated with strongly curved plates (R = the sample's extent, a tilt of order
+// 1 between the copies; measured: 12 unmatched facets, and still 5 at 10 x the
+// extent), which must leave unmatched facets, and with the default radius and the
+// retries' flatter ones, which must leave none.
+TEST(PoreNetwork, PlateSpheresFlatEnoughKeepThePeriodicMatching) {
+  const Scene s = testing::random_packing({});
+  const MeshFrame frame = frame_of(s);
+  const double margin = 4 * *std::max_element(frame.radius.begin(), frame.radius.end());
+  EXPECT_GT(triangulate_periodic(frame, margin, 1.0).unmatched_facets, 0u);
+  for (double factor : {kPlateSphereFactor, 30 * kPlateSphereFactor, 900 * kPlateSphereFactor})
+    EXPECT_EQ(triangulate_periodic(frame, margin, factor).unmatched_facets, 0u) << factor;
 }
 
 } // namespace
