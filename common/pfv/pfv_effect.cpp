@@ -533,13 +533,6 @@ void PfvEffect::launch_remesh() {
 bool PfvEffect::finish_remesh(const Scene& scene) {
   const std::unique_ptr<RemeshJob> job = std::move(job_);
   if (job->join(&timings_.lag_wait_seconds)) ++timings_.lag_waits;
-  const auto t0 = std::chrono::steady_clock::now();
-  // The switch's own time, counted on every return below (the failures included).
-  struct AddOnExit {
-    double& total;
-    std::chrono::steady_clock::time_point start;
-    ~AddOnExit() { total += seconds_since(start); }
-  } count_switch{timings_.lag_step_loop_seconds, t0};
   const std::int64_t step = scene.clock.step;
   if (job->error) try {
       std::rethrow_exception(job->error);
@@ -607,7 +600,11 @@ MeshFrame PfvEffect::update_mesh(const Scene& scene, double dt) {
   if (job_ && (step >= job_->switch_step || beyond_continuation(now, network_.frame, scene))) {
     if (step < job_->switch_step) ++timings_.early_switches;
     timings_.volume_update += seconds_since(t0);
+    const double waited = timings_.lag_wait_seconds;
+    t0 = std::chrono::steady_clock::now();
     switched = finish_remesh(scene);
+    // The switch's own time on the step loop: its wait for the build is counted apart.
+    timings_.lag_step_loop_seconds += seconds_since(t0) - (timings_.lag_wait_seconds - waited);
     t0 = std::chrono::steady_clock::now();
     if (switched) now = frame_of(scene, network_.frame);
   }
