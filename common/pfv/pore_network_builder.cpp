@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace gouge::pfv {
@@ -202,6 +203,10 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
   // triangulate_periodic): a fixed sequence, so that a rebuild stays deterministic.
   double plate_factor = kPlateSphereFactor;
   for (int attempt = 0; attempt < 5; ++attempt) {
+    if (attempt > 0) {
+      margin = std::min(1.5 * margin, period);
+      plate_factor *= 30;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     PoreNetwork net;
     net.topology = triangulate_periodic(frame, margin, plate_factor);
@@ -223,11 +228,12 @@ PoreNetwork build_pore_network(MeshFrame frame, const NetworkOptions& opt,
       why =
           std::to_string(net.topology.unmatched_facets) + " facets without a periodic counterpart";
     }
-    margin = std::min(1.5 * margin, period);
-    plate_factor *= 30;
   }
-  throw NumericalError("pfv: cannot build a periodic pore network (" + why + ", image margin " +
-                       std::to_string(margin) + " m)");
+  // The last attempt's margin and plate radius.
+  char last[120];
+  std::snprintf(last, sizeof last, ", image margin %g m, plate spheres of %g x the extent)", margin,
+                plate_factor);
+  throw NumericalError("pfv: cannot build a periodic pore network (" + why + last);
 }
 
 } // namespace gouge::pfv
