@@ -22,7 +22,6 @@ import os
 import re
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
@@ -30,14 +29,7 @@ import gouge_figures as gf  # noqa: E402
 
 
 def observables(label, path):
-    gf.require_file(path)
-    try:
-        with h5py.File(path, "r") as f:
-            a = {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items()}
-    except OSError as e:
-        raise gf.FigureError(f"{path}: not an HDF5 file ({e})") from None
-    if gf._text(a.get("stage", "")) != "inject":
-        raise gf.FigureError(f"{path}: stage '{gf._text(a.get('stage', ''))}', expected inject")
+    a = gf.root_attributes(path, stage="inject")
     s = gf.Series(os.path.splitext(path)[0] + ".csv")
     s.require("time", "max_pore_pressure", "min_pore_pressure", "kinetic_energy")
     start = s.pressure_start_row()

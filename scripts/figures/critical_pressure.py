@@ -31,17 +31,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 
-def attrs(path):
-    import h5py
-
-    gf.require_file(path)
-    try:
-        with h5py.File(path, "r") as f:
-            return {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items()}
-    except OSError:
-        raise gf.FigureError(f"{path}: not an HDF5 file") from None
-
-
 def stats(xs):
     xs = [x for x in xs if x is not None and math.isfinite(x)]
     if not xs:
@@ -59,8 +48,8 @@ def instance(folder):
     with open(os.path.join(folder, "config.toml"), "rb") as f:
         cfg = tomllib.load(f)
     with open(os.path.join(folder, "job.json")) as f:
-        shear = attrs(os.path.normpath(os.path.join(folder, json.load(f)["input"])))
-    a = attrs(h5)
+        shear = gf.root_attributes(os.path.normpath(os.path.join(folder, json.load(f)["input"])))
+    a = gf.root_attributes(h5)
     with open(os.path.join(folder, "status.json")) as f:
         status = json.load(f)
     s = gf.Series(csvp)

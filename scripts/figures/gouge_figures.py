@@ -123,6 +123,25 @@ def _text(value):
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+def root_attributes(path, stage=None):
+    """A checkpoint's root attributes as Python values (texts decoded); with `stage`, the
+    file must be that stage's."""
+    import h5py
+
+    require_file(path)
+    try:
+        with h5py.File(path, "r") as f:
+            a = {k: (v.item() if hasattr(v, "item") else v) for k, v in f.attrs.items()}
+    except OSError:
+        raise FigureError(f"{path}: not an HDF5 file") from None
+    a = {k: _text(v) if isinstance(v, bytes) else v for k, v in a.items()}
+    if stage is not None and a.get("stage") != stage:
+        raise FigureError(
+            f"{path}: root attribute 'stage' is '{a.get('stage', '')}', expected '{stage}'"
+        )
+    return a
+
+
 class Checkpoint:
     """The parts of a gouge checkpoint the figures use (SI units, particle order of the file)."""
 
