@@ -176,6 +176,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> knobs = {"step_factor",    "remesh_interval", "remesh_strain_tolerance",
                                     "solve_interval", "solve_precision", "sample_size"};
   std::vector<std::int64_t> sizes;
+  std::vector<double> step_factors = {0.1, 0.2, 0.3, 0.5, 0.7, 0.9};
   double strain = 0.3;
   std::int64_t steps_per_level = 1000;
   StageSpec spec{
@@ -198,6 +199,10 @@ int main(int argc, char** argv) {
         app.add_option("--sizes", sizes,
                        "sphere counts of the sample-size sweep (default count/4, "
                        "count/2, count)");
+        app.add_option("--step-factors", step_factors,
+                       "[time] step_factor values of the time-step sweep; the smallest is the "
+                       "reference (default 0.1 0.2 0.3 0.5 0.7 0.9)")
+            ->check(CLI::PositiveNumber);
         app.add_option("--strain", strain,
                        "shear strain of each time-step run (default 0.3); "
                        "friction and porosity are means over its second half")
@@ -221,6 +226,13 @@ int main(int argc, char** argv) {
     const bool needs_shear = wants("remesh_interval") || wants("remesh_strain_tolerance") ||
                              wants("solve_interval") || wants("solve_precision");
     if (needs_compact) require_input_file("--compact", compact);
+    // Each step factor checked against [time] step_factor's range before any run.
+    if (wants("step_factor"))
+      for (double f : step_factors) {
+        auto sets = o.set;
+        sets.push_back("time.step_factor=" + shown(f));
+        (void)load_scene_config(o.config, sets);
+      }
     if (needs_shear && shears.empty()) require_input_file("--shear", "");
     for (const auto& shear : shears)
       require_input_file("--shear", shear);
@@ -233,11 +245,13 @@ int main(int argc, char** argv) {
 
     if (wants("step_factor")) {
       KnobReport k{"step_factor", "", {}, {}, {}};
-      for (double f : {0.1, 0.2, 0.3, 0.5, 0.7, 0.9}) {
+      std::sort(step_factors.begin(), step_factors.end());
+      step_factors.erase(std::unique(step_factors.begin(), step_factors.end()), step_factors.end());
+      for (double f : step_factors) {
         auto sets = base_sets;
         sets.push_back("time.step_factor=" + shown(f));
         RunResult r = shear_to_strain(s, k.knob, shown(f), compact, strain, sets);
-        r.reference = f == 0.1;
+        r.reference = f == step_factors.front();
         k.runs.push_back(r);
       }
       add_errors(k.runs, {"friction", "porosity"});
@@ -317,14 +331,19 @@ int main(int argc, char** argv) {
       reports.push_back(k);
     };
     if (wants("remesh_interval"))
-      inject_sweep("remesh_interval", "fluid.remesh_interval", {"250", "1000", "4000"}, "250", {},
+      inject_sweep("remesh_interval", "fluid.remesh_interval", {"250", "1000", "4000"}, "250",
+                   {"fluid.remesh_lag=0"},
                    "Steps between pore-mesh rebuilds (each rebuild: triangulation, geometry and "
-                   "a new Cholesky factorization); the deformation tolerance also applies.",
+                   "a new Cholesky factorization); the deformation tolerance also applies. Each "
+                   "run builds and switches at the trigger (remesh_lag 0), so that a new mesh "
+                   "comes at the step its value says.",
                    std::to_string(cfg.fluid.remesh_interval));
     if (wants("remesh_strain_tolerance"))
       inject_sweep("remesh_strain_tolerance", "fluid.remesh_strain_tolerance",
-                   {"0.01", "0.05", "0.2"}, "0.01", {},
-                   "Relative change of a pore cell's volume that forces an early remesh.",
+                   {"0.01", "0.05", "0.2"}, "0.01", {"fluid.remesh_lag=0"},
+                   "Relative change of a pore cell's volume that forces an early remesh. Each run "
+                   "builds and switches at the trigger (remesh_lag 0): a lagged remesh would "
+                   "come remesh_lag steps after the change that called for it.",
                    shown(cfg.fluid.remesh_strain_tolerance));
     if (wants("solve_interval"))
       inject_sweep("solve_interval", "fluid.solve_interval", {"1", "2", "5", "10"}, "1", {},

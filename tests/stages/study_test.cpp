@@ -122,3 +122,67 @@ TEST(Study, AMissingReplicateShearIsNamedAndNothingRuns) {
   EXPECT_FALSE(std::filesystem::exists(dir / "work"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "study.csv"));
 }
+
+namespace {
+
+/// The lines of study.csv that belong to `knob`, in order.
+std::vector<std::string> csv_lines_of(const std::filesystem::path& csv, const std::string& knob) {
+  std::vector<std::string> lines;
+  std::ifstream in(csv);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(knob + ",", 0) == 0) lines.push_back(line);
+  return lines;
+}
+
+} // namespace
+
+// A second study of the same scene into the same --out, of another knob, adds that knob's
+// section and rows and keeps the first one's as they were: a paper-size study can be run a
+// knob at a time (hours each) into one table. The step factors are the caller's, the
+// smallest the reference.
+TEST(Study, AStudyOfAnotherKnobKeepsTheEarlierKnobsRows) {
+  const StageChain a = stage_chain("shear", "study-merge");
+  const auto dir = scratch_dir("study-merge-out");
+  const std::string common = "--config " + a.config + " --quiet --work " + (dir / "work").string() +
+                             " --out " + (dir / "out").string() + " " + kLadder;
+  const RunResult first = run_program(
+      "study", common + " --knobs solve_precision --steps-per-level 300 --shear " + a.shear, dir);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const auto csv = dir / "out" / "study.csv";
+  const auto precision_rows = csv_lines_of(csv, "solve_precision");
+  ASSERT_FALSE(precision_rows.empty());
+  const RunResult second = run_program("study",
+                                       common + " --knobs step_factor --step-factors 0.5 0.4 " +
+                                           "--strain 0.01 --compact " + a.compact,
+                                       dir);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_EQ(csv_lines_of(csv, "solve_precision"), precision_rows);
+  const auto step_rows = csv_lines_of(csv, "step_factor");
+  ASSERT_FALSE(step_rows.empty());
+  // Rows: knob,value,reference,...; the smaller factor is the reference.
+  EXPECT_EQ(step_rows.front().rfind("step_factor,0.4,1,", 0), 0u) << step_rows.front();
+  EXPECT_EQ(step_rows.back().rfind("step_factor,0.5,0,", 0), 0u) << step_rows.back();
+  std::ifstream md(dir / "out" / "study.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  const auto precision_at = text.find("\n## solve_precision\n");
+  const auto step_at = text.find("\n## step_factor\n");
+  ASSERT_NE(precision_at, std::string::npos) << text;
+  ASSERT_NE(step_at, std::string::npos) << text;
+  EXPECT_LT(precision_at, step_at);
+  EXPECT_EQ(text.find("\n## solve_precision\n", precision_at + 1), std::string::npos) << text;
+}
+
+// A step factor out of [time] step_factor's range is named, exit 1, before any run.
+TEST(Study, AStepFactorOutOfRangeIsNamedAndNothingRuns) {
+  const StageChain a = stage_chain("compact", "study-bad-factor");
+  const auto dir = scratch_dir("study-bad-factor-out");
+  const RunResult r = run_program("study",
+                                  "--config " + a.config + " --quiet --knobs step_factor " +
+                                      "--step-factors 0.5 1.5 --compact " + a.compact + " --work " +
+                                      (dir / "work").string() + " --out " + (dir / "out").string(),
+                                  dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("step_factor"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "work"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+}
