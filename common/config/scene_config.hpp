@@ -97,6 +97,7 @@ struct ShearParams { // [shear], gouge-shear
   double steady_trend_tolerance = 0.02;
   double steady_porosity_trend_tolerance = 0.005;
   double steady_band = 0.06;
+  double stop_band = 0.25;
   std::int64_t checkpoint_every = 200000;
   std::int64_t max_steps = 0;
 };
@@ -120,6 +121,10 @@ inline void declare_keys(Keys& k, ShearParams& p) {
            Range::positive(), "the same for the porosity");
   k.number("steady_band", p.steady_band, "–", Range::positive(),
            "standard deviation of μ over the window must be below this");
+  k.number("stop_band", p.stop_band, "–", Range::non_negative(),
+           "stop on the first steady row whose μ lies within this many window standard "
+           "deviations of the window mean (the injection starts from a state of mean "
+           "strength, not from a swing); 0 = stop on the first steady row");
   k.integer("checkpoint_every", p.checkpoint_every, "steps", {0},
             "steps between resumable checkpoints; 0 = none");
   k.integer("max_steps", p.max_steps, "steps", {0}, "guard; 0 = no limit");

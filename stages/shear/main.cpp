@@ -88,7 +88,8 @@ int main(int argc, char** argv) {
                                 sp.steady_trend_tolerance,
                                 sp.steady_porosity_trend_tolerance,
                                 sp.steady_band,
-                                10};
+                                10,
+                                sp.stop_band};
     SteadyStateResult steady;
     auto column = [&](const char* name) {
       std::vector<double> v(series.rows());
@@ -97,13 +98,13 @@ int main(int argc, char** argv) {
       return v;
     };
     std::size_t tested_rows = 0;
+    SteadyStop stop(ssp);
     auto done = [&](const Scene& s) {
       if (strain_of(s) >= sp.max_strain) return true;
       if (series.rows() == tested_rows) return false;
       tested_rows = series.rows();
-      steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
-                                 column("shear_stress"), ssp);
-      return steady.steady;
+      return stop.update(column("shear_strain"), column("friction"), column("porosity_gap"),
+                         column("shear_stress"));
     };
     auto status = [&](const Scene& s) {
       const Observables ob = start.measure(s);
@@ -137,7 +138,14 @@ int main(int argc, char** argv) {
     info.results["mu_ss"] = steady.friction_mean;
     info.results["porosity_ss"] = steady.porosity_mean;
     info.results["mu_ss_std"] = steady.friction_std;
-    info.results["steady"] = steady.steady ? 1.0 : 0.0;
+    // Steady: the detector found the steady state (the window at the stop, one past it,
+    // need not pass the trend test again); a run stopped by a guard before is not.
+    const bool steady_state = stop.steady_found() || steady.steady;
+    info.results["steady"] = steady_state ? 1.0 : 0.0;
+    if (stop.steady_found()) info.results["steady_first_strain"] = stop.first_steady_strain();
+    info.results["stop_friction_deviation"] = steady.last_friction_deviation;
+    info.labels["stop_friction_deviation_definition"] =
+        "(mu of the last row - mu_ss) / mu_ss_std over the window";
     info.results["shear_strain"] = strain_of(scene);
     info.results["normal_stress"] = ob.normal_stress;
     info.labels["porosity_ss_definition"] = "1 - V_solid / (gap * Lx * Lz), window mean";
@@ -150,15 +158,32 @@ int main(int argc, char** argv) {
     info.labels["porosity_free_particles_ss_definition"] =
         "1 - V_free / (gap * Lx * Lz), free = not glued to a plate, window mean";
     finish_stage(o, sim, series, info);
-    if (!steady.steady)
-      std::fprintf(stderr, "gouge-shear: warning: stopped by %s before a steady state\n",
-                   outcome == StageOutcome::MaxSteps ? "max_steps" : "max_strain");
+    const char* guard = outcome == StageOutcome::MaxSteps ? "max_steps" : "max_strain";
+    if (stop.band_missed())
+      std::fprintf(stderr,
+                   "gouge-shear: warning: no row within [shear] stop_band = %g window standard "
+                   "deviations of the mean in the window of strain after the steady state "
+                   "(strain %.4f): stopped a window later\n",
+                   sp.stop_band, stop.first_steady_strain());
+    else if (!steady_state)
+      std::fprintf(stderr, "gouge-shear: warning: stopped by %s before a steady state\n", guard);
+    else if (!stop.update(column("shear_strain"), column("friction"), column("porosity_gap"),
+                          column("shear_stress")))
+      std::fprintf(stderr,
+                   "gouge-shear: warning: stopped by %s %.4f of strain after the steady state, "
+                   "before a row within [shear] stop_band = %g\n",
+                   guard, strain_of(scene) - stop.first_steady_strain(), sp.stop_band);
+    if (!o.quiet && stop.steady_found())
+      std::fprintf(stderr,
+                   "[shear] steady from strain %.4f; stopped on a row %+.2f window standard "
+                   "deviations from the mean ([shear] stop_band %g)\n",
+                   stop.first_steady_strain(), steady.last_friction_deviation, sp.stop_band);
     if (!o.quiet)
       std::fprintf(stderr,
                    "[shear] %s at strain %.4f after %lld steps: mu_ss = %.4f (std %.4f), "
                    "tau_ss = %.5g Pa, porosity_ss (gap) = %.4f, %.1f us/step "
                    "(%.3g particle-steps/s) -> %s\n",
-                   steady.steady ? "steady state" : "stopped", strain_of(scene),
+                   steady_state ? "steady state" : "stopped", strain_of(scene),
                    static_cast<long long>(timer.steps()), steady.friction_mean, steady.friction_std,
                    steady.shear_stress_mean, steady.porosity_mean, timer.microseconds_per_step(),
                    timer.particle_steps_per_second(scene), o.out.c_str());

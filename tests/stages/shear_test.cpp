@@ -6,6 +6,8 @@
 #include "scene_compare.hpp"
 #include "thread_runs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <gtest/gtest.h>
@@ -95,13 +97,55 @@ TEST(Shear, FrictionRisesAndSettlesUnderServo) {
     last += mu[k] / quarter;
   CheckpointInfo info;
   read_checkpoint(out, &info, {"shear"});
-  EXPECT_EQ(info.results.at("steady"), 1.0); // stopped by the detector, not by max_strain
-  EXPECT_LT(info.results.at("shear_strain"), 0.6);
+  EXPECT_EQ(info.results.at("steady"), 1.0);       // stopped by the detector, not by max_strain
+  EXPECT_LT(info.results.at("shear_strain"), 0.9); // test_small.toml's max_strain
   EXPECT_GT(info.results.at("mu_ss"), 0.2);
   EXPECT_LT(info.results.at("mu_ss"), 0.6);
   EXPECT_NEAR(last, info.results.at("mu_ss"), 0.1); // settled: the last quarter agrees
   EXPECT_GT(info.results.at("tau_ss"), 0);
   EXPECT_GT(info.results.at("porosity_ss"), 0.3);
+}
+
+// The steady-state stop band: stopped with stop_band 0, the run ends on the first steady
+// row; with the default 0.25 the same run (the same path, the band only decides when to
+// stop) goes on to the first steady row whose friction lies within 0.25 window standard
+// deviations of the window mean. The attribute stop_friction_deviation is that row's
+// (μ − μ_ss) / std, recomputable from the CSV's last row and the μ_ss attributes to their
+// printed precision (the CSV holds 17 significant digits: 1e-9 is ample).
+TEST(Shear, StopBandEndsOnARowOfMeanFriction) {
+  const auto dir = scratch_dir("shear-stop-band");
+  // This 300-sphere layer still softens slowly at strain 0.5 (its window trend hovers at
+  // the default 0.02 tolerance), so the tolerance is doubled for both runs.
+  const std::string common = "--config " + kConfig + " --in " + compacted() +
+                             " --quiet --set shear.velocity=0.1 --set plate_servo.gain=10 " +
+                             "--set shear.steady_trend_tolerance=0.04";
+  std::vector<double> stops;
+  std::vector<std::vector<double>> frictions;
+  for (const char* band : {"0", "0.25"}) {
+    const auto sub = dir / (std::string("band-") + band);
+    std::filesystem::create_directories(sub);
+    const auto out = (sub / "shear.h5").string();
+    const RunResult r =
+        run_program("shear", common + " --out " + out + " --set shear.stop_band=" + band, sub);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    CheckpointInfo info;
+    read_checkpoint(out, &info, {"shear"});
+    EXPECT_EQ(info.results.at("steady"), 1.0) << band;
+    const auto mu = csv_column((sub / "shear.csv").string(), "friction");
+    const double deviation = (mu.back() - info.results.at("mu_ss")) / info.results.at("mu_ss_std");
+    EXPECT_NEAR(info.results.at("stop_friction_deviation"), deviation, 1e-9) << band;
+    if (std::string(band) != "0") {
+      EXPECT_LE(std::abs(deviation), 0.25);
+    }
+    stops.push_back(info.results.at("shear_strain"));
+    frictions.push_back(mu);
+  }
+  EXPECT_GE(stops[1], stops[0]);
+  // The banded run's rows begin with every row of the first-steady run, to the bit.
+  const auto& first = frictions[0];
+  const auto& banded = frictions[1];
+  ASSERT_GE(banded.size(), first.size());
+  EXPECT_TRUE(std::equal(first.begin(), first.end(), banded.begin()));
 }
 
 // Glued particles keep their offsets to their plate: over the run, each moved exactly as
