@@ -17,7 +17,6 @@ relaxation whose time is before the onset; all the pressure rows if there is no 
   - the mean kinetic energy of the particles;
   - the wall time and the remeshes, from the log.
 """
-import csv
 import os
 import re
 import sys
@@ -63,21 +62,14 @@ def main():
     p.add_argument("runs", nargs="+", help="[LABEL=]INJECT.h5")
     p.add_argument("--csv", help="also write the table as CSV")
     a = p.parse_args()
-    table = []
-    for arg in a.runs:
-        label, _, path = arg.rpartition("=")
-        table.append(observables(label or gf.stem(path), path))
+    table = [observables(label, path) for label, path in gf.labelled_paths(a.runs)]
     cols = list(table[0])
     print("| " + " | ".join(cols) + " |")
     print("|" + "---|" * len(cols))
     for r in table:
         print("| " + " | ".join(("%.4g" % v) if isinstance(v, float) else str(v)
                                 for v in r.values()) + " |")
-    if a.csv:
-        with open(a.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, cols)
-            w.writeheader()
-            w.writerows(table)
+    gf.write_table_csv(a.csv, table)
 
 
 if __name__ == "__main__":

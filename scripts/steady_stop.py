@@ -16,7 +16,6 @@ Each SHEAR.h5 is a gouge-shear output with its CSV beside it (same stem, .csv). 
     which stopped on the first steady row).
 The last lines count the stops above mu_ss and give the mean deviation.
 """
-import csv
 import os
 import sys
 import tomllib
@@ -77,10 +76,8 @@ def main():
     p.add_argument("shears", nargs="+", help="[LABEL=]SHEAR.h5")
     p.add_argument("--csv", help="also write the table as CSV")
     args = p.parse_args()
-    rows = []
-    for item in args.shears:
-        label, _, path = item.rpartition("=")
-        rows.append(stop_of(label or gf.stem(os.path.dirname(os.path.abspath(path))), path))
+    folder = lambda path: gf.stem(os.path.dirname(os.path.abspath(path)))  # noqa: E731
+    rows = [stop_of(label, path) for label, path in gf.labelled_paths(args.shears, folder)]
     print("| run | mu_ss (std) | last row's mu | deviation [sd] | trend before / at the stop "
           "| stop strain | stop_band |")
     print("|---|---|---|---|---|---|---|")
@@ -92,11 +89,7 @@ def main():
     d = np.array([r["deviation_sd"] for r in rows])
     print(f"\n{int((d > 0).sum())} of {len(d)} stops above mu_ss; mean deviation {d.mean():+.2f} sd "
           f"(standard error {d.std(ddof=1) / np.sqrt(len(d)) if len(d) > 1 else float('nan'):.2f})")
-    if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+    gf.write_table_csv(args.csv, rows)
 
 
 if __name__ == "__main__":

@@ -70,6 +70,28 @@ def require_file(path):
         raise FigureError(f"{path}: no such file")
 
 
+def labelled_paths(items, default_label=None):
+    """[LABEL=]PATH arguments as (label, path); an item without a label gets
+    default_label(path), the file's stem by default."""
+    out = []
+    for item in items:
+        label, _, path = item.rpartition("=")
+        out.append((label or (default_label or stem)(path), path))
+    return out
+
+
+def write_table_csv(path, rows):
+    """Rows (dicts with the same keys) as a CSV with a header; nothing when path is None."""
+    if not path:
+        return
+    import csv
+
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+
+
 # --- stage CSVs ------------------------------------------------------------------
 
 
