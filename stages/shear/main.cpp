@@ -138,8 +138,9 @@ int main(int argc, char** argv) {
     info.results["mu_ss"] = steady.friction_mean;
     info.results["porosity_ss"] = steady.porosity_mean;
     info.results["mu_ss_std"] = steady.friction_std;
-    // Steady: the detector found the steady state (the window at the stop, one past it,
-    // need not pass the trend test again); a run stopped by a guard before is not.
+    // Steady: the detector found the steady state (the window at the stop, later than the
+    // first steady row, need not pass the trend test again); a run a guard stopped before
+    // that row is not.
     const bool steady_state = stop.steady_found() || steady.steady;
     info.results["steady"] = steady_state ? 1.0 : 0.0;
     if (stop.steady_found()) info.results["steady_first_strain"] = stop.first_steady_strain();
