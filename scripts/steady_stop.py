@@ -18,22 +18,11 @@ The last lines count the stops above mu_ss and give the mean deviation.
 """
 import os
 import sys
-import tomllib
 
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures"))
 import gouge_figures as gf  # noqa: E402
-
-
-def shear_setting(attrs, key, default):
-    """A [shear] key of the run: its --set override, else its config text, else default."""
-    for line in str(attrs.get("config_overrides", "")).splitlines():
-        name, _, value = line.partition("=")
-        if name.strip() == "shear." + key:
-            return float(value)
-    cfg = tomllib.loads(str(attrs.get("config_toml", "")))
-    return cfg.get("shear", {}).get(key, default)
 
 
 def window_trend(strain, friction, last, window):
@@ -51,12 +40,14 @@ def stop_of(label, path):
             raise gf.FigureError(f"{path}: no root attribute '{key}'")
     s = gf.Series(os.path.splitext(path)[0] + ".csv")
     strain, friction = s["shear_strain"], s["friction"]
-    window = shear_setting(a, "steady_window", 0.3)
+    shear = gf.run_config(path, str(a.get("config_toml", "")),
+                          str(a.get("config_overrides", ""))).get("shear", {})
+    window = shear.get("steady_window", 0.3)  # the key's default when the config omits it
     mu_ss, sd = float(a["mu_ss"]), float(a["mu_ss_std"])
     deviation = a.get("stop_friction_deviation")
     deviation = float(deviation) if deviation is not None else (friction[-1] - mu_ss) / sd
     # 0.25 is the key's default; a run without the attribute predates the key.
-    band = shear_setting(a, "stop_band", 0.25) if "stop_friction_deviation" in a else None
+    band = shear.get("stop_band", 0.25) if "stop_friction_deviation" in a else None
     last = len(strain) - 1
     return {
         "run": label,

@@ -164,6 +164,25 @@ def root_attributes(path, stage=None):
     return a
 
 
+def run_config(path, toml_text, overrides):
+    """The config a run used, as a dict: its root attributes config_toml with
+    config_overrides ("section.key=value" lines, as --set takes them) applied."""
+    try:
+        cfg = tomllib.loads(toml_text)
+    except tomllib.TOMLDecodeError as e:
+        raise FigureError(f"{path}: root attribute 'config_toml' is not TOML ({e})") from None
+    for line in overrides.splitlines():
+        if "=" not in line:
+            continue
+        key, value = line.split("=", 1)
+        section, _, name = key.strip().partition(".")
+        try:
+            cfg.setdefault(section, {})[name] = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            cfg.setdefault(section, {})[name] = value.strip()
+    return cfg
+
+
 class Checkpoint:
     """The parts of a gouge checkpoint the figures use (SI units, particle order of the file)."""
 
@@ -218,20 +237,7 @@ class Checkpoint:
             raise FigureError(f"{path}: /contacts/pairs names unknown particle id {e}") from None
 
     def _config(self, toml_text, overrides):
-        try:
-            cfg = tomllib.loads(toml_text)
-        except tomllib.TOMLDecodeError as e:
-            raise FigureError(f"{self.path}: root attribute 'config_toml' is not TOML ({e})") from None
-        for line in overrides.splitlines():  # "section.key=value", as --set takes them
-            if "=" not in line:
-                continue
-            key, value = line.split("=", 1)
-            section, _, name = key.strip().partition(".")
-            try:
-                cfg.setdefault(section, {})[name] = tomllib.loads(f"v = {value}")["v"]
-            except tomllib.TOMLDecodeError:
-                cfg.setdefault(section, {})[name] = value.strip()
-        return cfg
+        return run_config(self.path, toml_text, overrides)
 
     def setting(self, section, key, default):
         return self.config.get(section, {}).get(key, default)

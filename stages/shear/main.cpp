@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
         sim, series, stage_loop_settings("shear", o, cfg.output, sp.max_steps, sp.checkpoint_every),
         start.info, {row, done, status, each_step});
     timer.stop(scene);
+    // The rows a guard's early return left unread; true when the last row is the stop.
+    const bool at_stop = stop.update(column("shear_strain"), column("friction"),
+                                     column("porosity_gap"), column("shear_stress"));
     // Window means; if the run stopped on a guard, the last window's means, flagged.
     SteadyStateParams window_params = ssp;
     steady = test_steady_state(column("shear_strain"), column("friction"), column("porosity_gap"),
@@ -141,7 +144,7 @@ int main(int argc, char** argv) {
     // Steady: the detector found the steady state (the window at the stop, later than the
     // first steady row, need not pass the trend test again); a run a guard stopped before
     // that row is not.
-    const bool steady_state = stop.steady_found() || steady.steady;
+    const bool steady_state = stop.steady_found();
     info.results["steady"] = steady_state ? 1.0 : 0.0;
     if (stop.steady_found()) info.results["steady_first_strain"] = stop.first_steady_strain();
     info.results["stop_friction_deviation"] = steady.last_friction_deviation;
@@ -168,8 +171,7 @@ int main(int argc, char** argv) {
                    sp.stop_band, stop.first_steady_strain());
     else if (!steady_state)
       std::fprintf(stderr, "gouge-shear: warning: stopped by %s before a steady state\n", guard);
-    else if (!stop.update(column("shear_strain"), column("friction"), column("porosity_gap"),
-                          column("shear_stress")))
+    else if (!at_stop)
       std::fprintf(stderr,
                    "gouge-shear: warning: stopped by %s %.4f of strain after the steady state, "
                    "before a row within [shear] stop_band = %g\n",

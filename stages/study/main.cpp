@@ -226,7 +226,10 @@ int main(int argc, char** argv) {
     const bool needs_shear = wants("remesh_interval") || wants("remesh_strain_tolerance") ||
                              wants("solve_interval") || wants("solve_precision");
     if (needs_compact) require_input_file("--compact", compact);
-    // Each step factor checked against [time] step_factor's range before any run.
+    // Each step factor checked against [time] step_factor's range before any run; the
+    // smallest is the reference.
+    std::sort(step_factors.begin(), step_factors.end());
+    step_factors.erase(std::unique(step_factors.begin(), step_factors.end()), step_factors.end());
     if (wants("step_factor"))
       for (double f : step_factors) {
         auto sets = o.set;
@@ -245,8 +248,6 @@ int main(int argc, char** argv) {
 
     if (wants("step_factor")) {
       KnobReport k{"step_factor", "", {}, {}, {}};
-      std::sort(step_factors.begin(), step_factors.end());
-      step_factors.erase(std::unique(step_factors.begin(), step_factors.end()), step_factors.end());
       for (double f : step_factors) {
         auto sets = base_sets;
         sets.push_back("time.step_factor=" + shown(f));

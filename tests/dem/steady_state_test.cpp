@@ -118,9 +118,10 @@ double deviation_at_stop(std::uint64_t seed, double stop_band) {
 
 // Stopped on the first steady row, a post-peak record ends on a rising swing more often
 // than not: the trend test passes when the window's slope comes up through −tolerance,
-// and a high last row raises the slope. Over 400 seeds of this record the mean deviation
-// at the stop is about +0.3 standard deviations (a sample sd of 0.8 per run: a standard
-// error of 0.04), so a mean under +0.15 would mean the mechanism is gone. (The sheared
+// and a high last row raises the slope. Over these 400 seeds the mean deviation at the
+// stop is +0.24 standard deviations (a sample sd of 0.8 per run: a standard error of
+// 0.04). Without the mechanism it would be 0 ± 0.04, so a mean above +0.15 (about four
+// standard errors above 0) says it is there. (The sheared
 // layers of the validation runs, whose swings rise slowly and drop fast, show more: 11 of
 // 13 positive, +0.6 on average.) With stop_band 0.25 every stop is within the band by
 // construction, and the mean lies within ±0.05 of zero (standard error 0.007).
